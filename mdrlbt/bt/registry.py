@@ -1,0 +1,166 @@
+"""Node types by name: what the compiler may build, with typed ports checked at compile time.
+
+Declaring a node type imports nothing heavy, so ``validate`` and ``show`` stay fast: a
+learning or scenario node type is declared here by name and ports; the code that runs it
+(torch, mujoco) is imported only when a tree is built for training or evaluation.
+
+Custom nodes register with the ``register_node`` decorator, or from another package through
+the ``mdrlbt.nodes`` entry-point group (an entry point names a module; importing it registers).
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from enum import StrEnum
+from importlib.metadata import entry_points
+from typing import Any
+
+ENTRY_POINT_GROUP = "mdrlbt.nodes"
+
+
+class Category(StrEnum):
+    ACTION = "Action"
+    CONDITION = "Condition"
+    CONTROL = "Control"
+    DECORATOR = "Decorator"
+    SUBTREE = "SubTree"
+
+
+class Direction(StrEnum):
+    INPUT = "input"
+    OUTPUT = "output"
+    INOUT = "inout"
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+REQUIRED: Any = _Required()
+
+
+@dataclass(frozen=True, slots=True)
+class PortSpec:
+    """A port: name, value type (``int``, ``float``, ``str``, ``bool`` or ``object`` for any),
+    direction and default (``REQUIRED`` when it must be given)."""
+
+    name: str
+    type: type = str
+    direction: Direction = Direction.INPUT
+    default: Any = REQUIRED
+    description: str = ""
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+
+@dataclass(frozen=True, slots=True)
+class NodeType:
+    """A buildable node kind. ``max_children`` is ``None`` for unbounded; ``factory`` is the
+    node class (or a zero-argument callable returning it, so heavy code can load lazily)."""
+
+    name: str
+    category: Category
+    ports: tuple[PortSpec, ...] = ()
+    min_children: int = 0
+    max_children: int | None = 0
+    factory: Callable[[], type] | type | None = None
+    description: str = ""
+    learning: bool = False
+
+    def port(self, name: str) -> PortSpec | None:
+        for spec in self.ports:
+            if spec.name == name:
+                return spec
+        return None
+
+    def node_class(self) -> type:
+        if isinstance(self.factory, type):
+            return self.factory
+        if self.factory is None:
+            raise LookupError(f"Node type {self.name!r} has no implementation registered.")
+        return self.factory()
+
+
+@dataclass
+class Registry:
+    """Node types by name. ``default_registry()`` holds the built-in and installed ones."""
+
+    types: dict[str, NodeType] = field(default_factory=dict)
+
+    def add(self, node_type: NodeType, *, replace: bool = False) -> NodeType:
+        if node_type.name in self.types and not replace:
+            raise ValueError(f"Node type {node_type.name!r} is already registered.")
+        self.types[node_type.name] = node_type
+        return node_type
+
+    def get(self, name: str) -> NodeType | None:
+        return self.types.get(name)
+
+    def suggest(self, name: str) -> list[str]:
+        """Names close to ``name``, best first, for "did you mean" hints."""
+        lowered = {n.lower(): n for n in self.types}
+        hits = difflib.get_close_matches(name.lower(), list(lowered), n=3, cutoff=0.6)
+        return [lowered[h] for h in hits]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.types
+
+    def __iter__(self) -> Iterator[NodeType]:
+        return iter(self.types.values())
+
+    def copy(self) -> Registry:
+        return Registry(dict(self.types))
+
+
+_DEFAULT = Registry()
+_loaded_plugins = False
+
+
+def register_node(
+    name: str | None = None,
+    *,
+    category: Category = Category.ACTION,
+    ports: tuple[PortSpec, ...] = (),
+    min_children: int = 0,
+    max_children: int | None = 0,
+    description: str = "",
+    registry: Registry | None = None,
+) -> Callable[[type], type]:
+    """Class decorator that registers a custom node::
+
+        @register_node(category=Category.CONDITION, ports=(PortSpec("threshold", float),))
+        class BatteryLow(ConditionNode): ...
+    """
+
+    def decorate(cls: type) -> type:
+        (registry or _DEFAULT).add(
+            NodeType(
+                name=name or cls.__name__,
+                category=category,
+                ports=ports,
+                min_children=min_children,
+                max_children=max_children,
+                factory=cls,
+                description=description or (cls.__doc__ or "").strip().split("\n")[0],
+            )
+        )
+        return cls
+
+    return decorate
+
+
+def default_registry() -> Registry:
+    """The built-in node types plus every installed ``mdrlbt.nodes`` entry point."""
+    global _loaded_plugins
+    import mdrlbt.bt.builtin_types  # noqa: F401  (declares the built-in types)
+
+    if not _loaded_plugins:
+        _loaded_plugins = True
+        for entry in entry_points(group=ENTRY_POINT_GROUP):
+            entry.load()
+    return _DEFAULT

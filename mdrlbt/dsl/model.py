@@ -1,0 +1,102 @@
+"""The document model every loader produces and every writer and the compiler consume.
+
+A tree file, YAML or XML, becomes one ``TreeDocument``. Attribute values are kept as the
+strings BehaviorTree.CPP would see (``num_attempts="3"``, ``value="{target}"``), so YAML and
+XML convert into each other without loss; the compiler gives them their types. Every node,
+attribute and brain keeps the ``SourcePos`` it came from; positions are not part of a
+document's identity (``same_document`` compares documents without them).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from mdrlbt.dsl.diagnostics import SourcePos
+
+FORMAT_VERSION = 1
+
+
+@dataclass(slots=True)
+class Attribute:
+    value: str
+    pos: SourcePos
+
+
+@dataclass(slots=True)
+class NodeDoc:
+    """One node: its kind (``Sequence``, ``RetryUntilSuccessful``, ``Learn``, a custom ID),
+    its attributes in file order, and its children (decorators have exactly one)."""
+
+    kind: str
+    pos: SourcePos
+    attrs: dict[str, Attribute] = field(default_factory=dict)
+    children: list[NodeDoc] = field(default_factory=list)
+
+    def attr(self, name: str) -> str | None:
+        found = self.attrs.get(name)
+        return None if found is None else found.value
+
+
+@dataclass(slots=True)
+class BrainDoc:
+    """A brain: one policy (network, buffer, optimizer) shared by every node naming it.
+
+    ``settings`` holds the brain's keys other than its name as plain data (algorithm,
+    observations, actions, hyperparameters, network_settings, reward_signals, init_from,
+    frozen, ...); ``mdrlbt.rl.config.BrainSettings`` validates them.
+    """
+
+    name: str
+    pos: SourcePos
+    settings: dict[str, Any] = field(default_factory=dict)
+    key_pos: dict[str, SourcePos] = field(default_factory=dict)
+
+
+@dataclass(slots=True)
+class TreeDocument:
+    """A whole file: format version, name, scenario, brains, named trees and the main tree.
+
+    ``trees`` maps a tree ID to its root node; ``main_tree`` names the one to execute (YAML's
+    ``root`` is the tree named ``main_tree``). ``node_models`` holds ``TreeNodesModel``
+    entries as given (kind -> port names), ``includes`` the resolved include paths in order.
+    """
+
+    path: str
+    pos: SourcePos
+    version: int = FORMAT_VERSION
+    name: str | None = None
+    scenario: str | None = None
+    main_tree: str = "main"
+    brains: dict[str, BrainDoc] = field(default_factory=dict)
+    trees: dict[str, NodeDoc] = field(default_factory=dict)
+    node_models: dict[str, dict[str, Any]] = field(default_factory=dict)
+    includes: list[str] = field(default_factory=list)
+
+    @property
+    def root(self) -> NodeDoc:
+        return self.trees[self.main_tree]
+
+
+def node_identity(node: NodeDoc) -> tuple[Any, ...]:
+    return (
+        node.kind,
+        tuple((k, a.value) for k, a in node.attrs.items()),
+        tuple(node_identity(child) for child in node.children),
+    )
+
+
+def document_identity(doc: TreeDocument) -> tuple[Any, ...]:
+    """Everything that makes a document what it is, without source positions."""
+    return (
+        doc.version,
+        doc.name,
+        doc.scenario,
+        doc.main_tree,
+        tuple((name, repr(b.settings)) for name, b in doc.brains.items()),
+        tuple((tree_id, node_identity(root)) for tree_id, root in doc.trees.items()),
+    )
+
+
+def same_document(a: TreeDocument, b: TreeDocument) -> bool:
+    return document_identity(a) == document_identity(b)

@@ -1,0 +1,1 @@
+"""Learning algorithms: PPO, SAC (continuous and discrete), curiosity (ICM) and RND."""

@@ -1,0 +1,116 @@
+"""Brain settings with ML-Agents' names and defaults, as typed classes; unknown keys are errors.
+
+This module imports no torch: ``mdrlbt validate`` checks brains with it.
+ML-Agents' trainer settings (``mlagents/trainers/settings.py``) are the reference for names
+and defaults; keys ML-Agents does not have are marked in their docstrings.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Schedule = Literal["linear", "constant"]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PPOHyperparameters(Strict):
+    batch_size: Annotated[int, Field(gt=0)] = 1024
+    buffer_size: Annotated[int, Field(gt=0)] = 10240
+    learning_rate: Annotated[float, Field(gt=0)] = 3.0e-4
+    beta: Annotated[float, Field(ge=0)] = 5.0e-3
+    epsilon: Annotated[float, Field(gt=0)] = 0.2
+    lambd: Annotated[float, Field(ge=0, le=1)] = 0.95
+    num_epoch: Annotated[int, Field(gt=0)] = 3
+    learning_rate_schedule: Schedule = "linear"
+    beta_schedule: Schedule = "linear"
+    epsilon_schedule: Schedule = "linear"
+    max_grad_norm: Annotated[float, Field(gt=0)] = 0.5
+    """Not an ML-Agents key (it clips at 0.5 internally); exposed here."""
+    clip_value: bool = False
+    """Not an ML-Agents key: PPO's optional value-function clipping (by ``epsilon``)."""
+    normalize_advantage: bool = True
+    """Not an ML-Agents key (it always normalizes)."""
+
+
+class SACHyperparameters(Strict):
+    batch_size: Annotated[int, Field(gt=0)] = 128
+    buffer_size: Annotated[int, Field(gt=0)] = 50000
+    buffer_init_steps: Annotated[int, Field(ge=0)] = 0
+    learning_rate: Annotated[float, Field(gt=0)] = 3.0e-4
+    learning_rate_schedule: Schedule = "constant"
+    tau: Annotated[float, Field(gt=0, le=1)] = 0.005
+    steps_per_update: Annotated[float, Field(gt=0)] = 1.0
+    init_entcoef: Annotated[float, Field(gt=0)] = 1.0
+    reward_signal_steps_per_update: Annotated[float, Field(gt=0)] = 1.0
+    save_replay_buffer: bool = False
+    target_entropy_scale: Annotated[float, Field(gt=0)] = 0.98
+    """Not an ML-Agents key: discrete SAC's target entropy is this scale times log|A|
+    (Christodoulou 2019 uses 0.98)."""
+
+
+class NetworkSettings(Strict):
+    hidden_units: Annotated[int, Field(gt=0)] = 128
+    num_layers: Annotated[int, Field(gt=0)] = 2
+    normalize: bool = False
+    activation: Literal["relu", "tanh"] = "relu"
+    """Not an ML-Agents key (it uses swish); ReLU is the fast choice on these CPUs."""
+
+
+class ExtrinsicSettings(Strict):
+    gamma: Annotated[float, Field(ge=0, le=1)] = 0.99
+    strength: Annotated[float, Field(ge=0)] = 1.0
+
+
+class CuriositySettings(Strict):
+    gamma: Annotated[float, Field(ge=0, le=1)] = 0.99
+    strength: Annotated[float, Field(ge=0)] = 1.0
+    encoding_size: Annotated[int, Field(gt=0)] = 64
+    learning_rate: Annotated[float, Field(gt=0)] = 3.0e-4
+
+
+class RNDSettings(Strict):
+    gamma: Annotated[float, Field(ge=0, le=1)] = 0.99
+    strength: Annotated[float, Field(ge=0)] = 1.0
+    encoding_size: Annotated[int, Field(gt=0)] = 64
+    learning_rate: Annotated[float, Field(gt=0)] = 1.0e-4
+
+
+class RewardSignals(Strict):
+    extrinsic: ExtrinsicSettings = ExtrinsicSettings()
+    curiosity: CuriositySettings | None = None
+    rnd: RNDSettings | None = None
+
+
+class BrainSettings(Strict):
+    """One brain of a tree file: ``brains: {NAME: BrainSettings}``.
+
+    ``actions`` names an action space of the scenario (``move4``: forward, backward, turn
+    left, turn right; ``thrust_turn``: continuous) or is omitted for a brain that drives
+    learning composite nodes (its actions are the node's children).
+    """
+
+    algorithm: Literal["ppo", "sac"]
+    observations: list[str] = Field(default_factory=list)
+    actions: str | None = None
+    hyperparameters: dict[str, object] = Field(default_factory=dict)
+    network_settings: NetworkSettings = NetworkSettings()
+    reward_signals: RewardSignals = RewardSignals()
+    time_horizon: Annotated[int, Field(gt=0)] = 64
+    max_steps: Annotated[int, Field(gt=0)] = 500000
+    init_from: str | None = None
+    frozen: bool = False
+    seed: int | None = None
+
+    def ppo(self) -> PPOHyperparameters:
+        return PPOHyperparameters.model_validate(self.hyperparameters)
+
+    def sac(self) -> SACHyperparameters:
+        return SACHyperparameters.model_validate(self.hyperparameters)
+
+    def typed_hyperparameters(self) -> PPOHyperparameters | SACHyperparameters:
+        return self.ppo() if self.algorithm == "ppo" else self.sac()
