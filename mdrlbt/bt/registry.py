@@ -118,6 +118,12 @@ class Registry:
 
 
 _DEFAULT = Registry()
+# Modules that declare node types (names and ports only: they import no torch or mujoco).
+_DECLARING_MODULES = (
+    "mdrlbt.bt.builtin_types",
+    "mdrlbt.learning.node_types",
+    "mdrlbt.sim.node_types",
+)
 _loaded_plugins = False
 
 
@@ -157,7 +163,10 @@ def register_node(
 def default_registry() -> Registry:
     """The built-in node types plus every installed ``mdrlbt.nodes`` entry point."""
     global _loaded_plugins
-    import mdrlbt.bt.builtin_types  # noqa: F401  (declares the built-in types)
+    import importlib
+
+    for module in _DECLARING_MODULES:
+        importlib.import_module(module)
 
     if not _loaded_plugins:
         _loaded_plugins = True
