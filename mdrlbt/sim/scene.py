@@ -1,0 +1,212 @@
+"""Compile a scenario's MJCF scene and index what the task code needs from it.
+
+The scene's conventions (checked here, each with a diagnostic naming the file):
+- the agent body (``agent.body`` in task.yaml) has three joints, slide x, slide y and hinge z,
+  in that order, and the scene has actuators named ``thrust`` and ``turn``;
+- every object of task.yaml is a mocap body (its geoms carry the object's tag for rays);
+- walls are boxes in geom group 1 of static bodies; they carry the tag ``wall``;
+- group 0 (floor, decoration) and group 3 (the agent) are never cast against.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.sim.geometry import Walls, yaw_of_quaternion
+from mdrlbt.sim.task_loader import WALL_TAG, LoadedTask, did_you_mean
+
+WALL_GROUP = 1
+OBJECT_GROUP = 2
+RAY_GROUPS = np.array([0, 1, 1, 0, 0, 0], dtype=np.uint8)
+"""Geom groups rays see: walls and objects (the floor and the agent are excluded)."""
+UNTAGGED = -1
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A compiled scene with the indices the world reads and writes every step."""
+
+    model: mujoco.MjModel
+    agent_body: int
+    agent_qpos: int
+    """Address of the agent's slide-x joint in qpos; y and yaw follow it."""
+    agent_dof: int
+    thrust_actuator: int
+    turn_actuator: int
+    object_mocap: npt.NDArray[np.intp]
+    """Mocap index of each object, in task.yaml order."""
+    object_home: npt.NDArray[np.float64]
+    """Each object's position in the scene file (O, 3): where fixed objects stay."""
+    geom_ray_tag: npt.NDArray[np.intp]
+    """Ray tag index (into ``rays.detectable_tags``) of each geom, ``UNTAGGED`` otherwise;
+    one extra last entry, for geom id -1 (a miss), is ``UNTAGGED``."""
+    walls: Walls
+    decision_seconds: float
+
+
+def _mujoco_line(message: str) -> int:
+    found = re.search(r"line(?: number=| )(\d+)", message)
+    return int(found.group(1)) if found else 1
+
+
+def compile_scene_file(path: str) -> mujoco.MjModel:
+    """``MjModel`` of an MJCF file; a broken file raises ``DiagnosticError`` with MuJoCo's
+    message at the line MuJoCo names."""
+    try:
+        return mujoco.MjModel.from_xml_path(path)
+    except ValueError as error:
+        message = " ".join(str(error).split())
+        pos = SourcePos(path, _mujoco_line(str(error)), 1)
+        raise DiagnosticError(
+            [Diagnostic(pos, f"MuJoCo cannot load the scene: {message}", code="mjcf")]
+        ) from None
+
+
+def _body_names(model: mujoco.MjModel) -> list[str]:
+    return [model.body(i).name for i in range(model.nbody) if model.body(i).name]
+
+
+def _agent_indices(
+    loaded: LoadedTask, model: mujoco.MjModel, problems: list[Diagnostic]
+) -> tuple[int, int, int]:
+    name = loaded.config.agent.body
+    scene_file = loaded.config.scene
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    if body < 0:
+        problems.append(
+            Diagnostic(
+                loaded.pos(("agent", "body")),
+                f"agent.body: {scene_file} has no body {name!r}",
+                did_you_mean(name, _body_names(model)),
+                code="scene-agent",
+            )
+        )
+        return -1, -1, -1
+    first, count = int(model.body_jntadr[body]), int(model.body_jntnum[body])
+    slide, hinge = mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_HINGE
+    expected = [(slide, (1, 0, 0)), (slide, (0, 1, 0)), (hinge, (0, 0, 1))]
+    found = [
+        (int(model.jnt_type[first + k]), tuple(np.round(model.jnt_axis[first + k], 6)))
+        for k in range(count)
+    ]
+    if found != [(int(kind), axis) for kind, axis in expected]:
+        problems.append(
+            Diagnostic(
+                loaded.pos(("agent", "body")),
+                f"agent.body: body {name!r} of {scene_file} must have exactly three joints: "
+                "slide along x, slide along y, hinge about z, in that order",
+                "planar agents move on slide x, slide y and hinge z joints",
+                code="scene-agent",
+            )
+        )
+        return body, -1, -1
+    return body, int(model.jnt_qposadr[first]), int(model.jnt_dofadr[first])
+
+
+def _actuator(loaded: LoadedTask, model: mujoco.MjModel, name: str, problems: list) -> int:
+    index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+    if index < 0:
+        problems.append(
+            Diagnostic(
+                loaded.pos(("scene",)),
+                f"scene: {loaded.config.scene} has no actuator named {name!r}",
+                "the agent needs actuators named 'thrust' (along its heading) and 'turn'",
+                code="scene-actuator",
+            )
+        )
+    return index
+
+
+def _objects(loaded: LoadedTask, model: mujoco.MjModel, problems: list) -> list[int]:
+    bodies = []
+    for name, spec in loaded.config.objects.items():
+        body_name = spec.body or name
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body_name)
+        loc = ("objects", name, "body") if spec.body else ("objects", name)
+        if body < 0:
+            problems.append(
+                Diagnostic(
+                    loaded.pos(loc, key=spec.body is None),
+                    f"objects.{name}: {loaded.config.scene} has no body {body_name!r}",
+                    did_you_mean(body_name, _body_names(model)),
+                    code="scene-object",
+                )
+            )
+        elif model.body_mocapid[body] < 0:
+            problems.append(
+                Diagnostic(
+                    loaded.pos(loc, key=spec.body is None),
+                    f"objects.{name}: body {body_name!r} of {loaded.config.scene} is not a "
+                    "mocap body",
+                    'add mocap="true" to the body: the task code moves and hides objects',
+                    code="scene-object",
+                )
+            )
+        bodies.append(body)
+    return bodies
+
+
+def _walls(model: mujoco.MjModel) -> Walls:
+    is_wall = (
+        (model.geom_group == WALL_GROUP)
+        & (model.geom_type == mujoco.mjtGeom.mjGEOM_BOX)
+        & (model.body_mocapid[model.geom_bodyid] < 0)
+        & (model.body_weldid[model.geom_bodyid] == 0)
+    )
+    ids = np.flatnonzero(is_wall)
+    # static geoms of body 0 are in world coordinates; welded bodies are at their body_pos
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    quat = np.zeros((len(ids), 4))
+    for row, geom in enumerate(ids):
+        mujoco.mju_mat2Quat(quat[row], data.geom_xmat[geom])
+    yaw = yaw_of_quaternion(quat)
+    return Walls(
+        centre=data.geom_xpos[ids, :2].copy(),
+        half=model.geom_size[ids, :2].copy(),
+        cos=np.cos(yaw),
+        sin=np.sin(yaw),
+    )
+
+
+def _ray_tags(loaded: LoadedTask, model: mujoco.MjModel, object_bodies: list[int]) -> np.ndarray:
+    tags = loaded.config.rays.detectable_tags
+    tag_index = {tag: index for index, tag in enumerate(tags)}
+    geom_tag = np.full(model.ngeom + 1, UNTAGGED, dtype=np.intp)
+    if WALL_TAG in tag_index:
+        geom_tag[:-1][model.geom_group == WALL_GROUP] = tag_index[WALL_TAG]
+    for body, spec in zip(object_bodies, loaded.config.objects.values(), strict=True):
+        if spec.tag in tag_index:
+            geom_tag[:-1][model.geom_bodyid == body] = tag_index[spec.tag]
+    return geom_tag
+
+
+def build_scene(loaded: LoadedTask) -> Scene:
+    """Compile ``loaded``'s scene and check it against the task file."""
+    model = compile_scene_file(str(loaded.directory / loaded.config.scene))
+    problems: list[Diagnostic] = []
+    agent_body, agent_qpos, agent_dof = _agent_indices(loaded, model, problems)
+    thrust = _actuator(loaded, model, "thrust", problems)
+    turn = _actuator(loaded, model, "turn", problems)
+    bodies = _objects(loaded, model, problems)
+    if problems:
+        raise DiagnosticError(problems)
+    return Scene(
+        model=model,
+        agent_body=agent_body,
+        agent_qpos=agent_qpos,
+        agent_dof=agent_dof,
+        thrust_actuator=thrust,
+        turn_actuator=turn,
+        object_mocap=np.array([model.body_mocapid[b] for b in bodies], dtype=np.intp),
+        object_home=np.array([model.body_pos[b] for b in bodies], dtype=np.float64),
+        geom_ray_tag=_ray_tags(loaded, model, bodies),
+        walls=_walls(model),
+        decision_seconds=float(model.opt.timestep) * loaded.config.substeps,
+    )

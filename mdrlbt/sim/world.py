@@ -1,0 +1,281 @@
+"""``World``: every copy of a scenario on one ``mujoco.batch.Batch``, stepped as arrays.
+
+One decision (``step``) is: the controls set by ``set_actions`` act for ``substeps`` physics
+steps, then moving objects move, then the rules (task_rules) update every copy's episode
+state, then mocap bodies follow the task state (used objects are hidden below the floor, so
+horizontal rays never see them). Nothing here loops over copies in Python.
+
+Finished copies (all required tasks done, time limit, or ``mark_finished`` by a tree) keep
+their state and clock until ``reset`` re-randomizes them; the physics of every row steps
+anyway (the batch steps all rows at once).
+
+Determinism: one ``numpy.random.Generator`` seeded at construction drives every draw, so the
+same scenario, seed, n_envs and calls give identical numbers; ``mujoco.batch`` is
+bit-identical at any thread count.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import mujoco
+import mujoco.batch
+import numpy as np
+import numpy.typing as npt
+
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.sim.copy_view import CopyView
+from mdrlbt.sim.motion import Movers
+from mdrlbt.sim.observations import (
+    NO_TARGET,
+    group_sizes,
+    relative_objects,
+    self_observation,
+    unknown_groups,
+)
+from mdrlbt.sim.placement import Footprints, Region, place
+from mdrlbt.sim.rays import RayFan
+from mdrlbt.sim.scene import build_scene
+from mdrlbt.sim.task_loader import load_task
+from mdrlbt.sim.task_rules import (
+    EpisodeState,
+    RuleContext,
+    TaskRules,
+    apply_rules,
+    required_tasks,
+    score,
+)
+
+SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
+HIDDEN_Z = -50.0
+"""Height of hidden objects: far below the floor, out of every ray's plane."""
+MOVE4 = ("forward", "backward", "turn_left", "turn_right")
+
+
+def scenario_names() -> list[str]:
+    return sorted(p.parent.name for p in SCENARIOS_DIR.glob("*/task.yaml"))
+
+
+def task_path(scenario: str | Path) -> Path:
+    """The task.yaml of a scenario name (``fire_rescue_1``), a folder or a task file."""
+    given = Path(scenario)
+    if given.is_file():
+        return given
+    if (given / "task.yaml").is_file():
+        return given / "task.yaml"
+    named = SCENARIOS_DIR / str(scenario) / "task.yaml"
+    if named.is_file():
+        return named
+    raise DiagnosticError(
+        [
+            Diagnostic(
+                SourcePos(str(scenario), 1, 1),
+                f"unknown scenario {str(scenario)!r}",
+                "valid: " + ", ".join(scenario_names()),
+                code="scenario",
+            )
+        ]
+    )
+
+
+class World:
+    """``n_envs`` copies of a scenario; per-copy state lives in ``self.state`` (one row each)."""
+
+    def __init__(self, scenario: str | Path, n_envs: int, seed: int = 0, nthread: int = 2):
+        if n_envs < 1:
+            raise ValueError(f"n_envs must be at least 1, got {n_envs}")
+        self.task = load_task(task_path(scenario))
+        self.config = config = self.task.config
+        self.scene = scene = build_scene(self.task)
+        self.rules = rules = TaskRules.from_config(config)
+        self.n_envs = n_envs
+        self.batch = mujoco.batch.Batch(scene.model, n_envs, nthread)
+        self._qpos = self.batch.bind("qpos")
+        self._qvel = self.batch.bind("qvel")
+        self._ctrl = self.batch.bind("ctrl")
+        self._mocap = self.batch.bind("mocap_pos")
+        adr = scene.agent_qpos
+        self.agent_xy = self._qpos[:, adr : adr + 2]
+        self.agent_yaw = self._qpos[:, adr + 2]
+        self.agent_velocity = self._qvel[:, scene.agent_dof : scene.agent_dof + 3]
+        self.state = EpisodeState(
+            n_envs, len(rules.object_names), len(rules.task_names), len(rules.item_names)
+        )
+        self.rays = RayFan(scene, config.rays, n_envs)
+        self.movers = Movers(config, scene.walls, n_envs, scene.decision_seconds)
+        self.context = RuleContext(config, rules, scene.walls, scene.decision_seconds)
+        self.target = np.full(n_envs, NO_TARGET, dtype=np.intp)
+        self.rng = np.random.default_rng(seed)
+        self._footprints = self._make_footprints()
+        placement = config.placement
+        self._region = Region(
+            low=np.array([placement.x[0], placement.y[0]]),
+            high=np.array([placement.x[1], placement.y[1]]),
+            wall_clearance=placement.wall_clearance,
+            min_agent_distance=placement.min_agent_distance,
+            max_tries=placement.max_tries,
+        )
+        self.scale = float(np.max(np.abs([*placement.x, *placement.y])))
+        self._object_z = scene.object_home[:, 2]
+        agent = config.agent
+        self._move4 = np.zeros((len(MOVE4), scene.model.nu))
+        self._move4[:, scene.thrust_actuator] = [agent.thrust, -agent.thrust, 0.0, 0.0]
+        self._move4[:, scene.turn_actuator] = [0.0, 0.0, agent.turn, -agent.turn]
+        self._continuous_gain = np.array([agent.thrust, agent.turn])
+        self.sizes = group_sizes(
+            self.rays.width, len(rules.item_names), len(rules.task_names), len(rules.object_names)
+        )
+        self._cos = np.zeros(n_envs)
+        self._sin = np.zeros(n_envs)
+        self._groups: dict[str, npt.NDArray[np.float32]] = {
+            name: np.zeros((n_envs, size), dtype=np.float32) for name, size in self.sizes.items()
+        }
+        self._flat: dict[tuple[str, ...], npt.NDArray[np.float32]] = {}
+        self.reset()
+
+    # ---- names to indices (resolve once, then index: hot loops never look names up)
+    def object_index(self, name: str) -> int:
+        return self.rules.object_names.index(name)
+
+    def task_index(self, name: str) -> int:
+        return self.rules.task_names.index(name)
+
+    def item_index(self, name: str) -> int:
+        return self.rules.item_names.index(name)
+
+    def view(self, index: int) -> CopyView:
+        """The per-copy context a tree instance of copy ``index`` reads and acts through."""
+        if not 0 <= index < self.n_envs:
+            raise IndexError(f"copy {index} out of range: the world has {self.n_envs} copies")
+        return CopyView(self, index)
+
+    def _make_footprints(self) -> Footprints:
+        objects = self.config.objects.values()
+        return Footprints(
+            names=("agent", *self.rules.object_names),
+            radius=np.array([self.config.agent.radius, *(o.radius for o in objects)]),
+            fixed=np.array([False, *(o.placement == "fixed" for o in objects)]),
+            home=np.vstack([np.zeros((1, 2)), self.scene.object_home[:, :2]]),
+        )
+
+    # ---- episode control
+    def reset(self, mask: npt.ArrayLike | None = None) -> None:
+        """Re-randomize the copies in ``mask`` (bool (N,) or indices; all when None)."""
+        if mask is None:
+            rows = np.arange(self.n_envs)
+        else:
+            given = np.asarray(mask)
+            rows = np.flatnonzero(given) if given.dtype == bool else given.astype(np.intp)
+        if len(rows) == 0:
+            return
+        self.batch.reset(rows, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        state, rules = self.state, self.rules
+        state.clear(rows)
+        positions = place(self.rng, len(rows), self._footprints, self.scene.walls, self._region)
+        present = self.rng.random((len(rows), len(rules.object_names))) < rules.presence
+        state.present[rows] = present
+        state.visible[rows] = present
+        state.object_xy[rows] = positions[:, 1:]
+        state.required[rows] = required_tasks(rules, present)
+        self.agent_xy[rows] = positions[:, 0]
+        self.agent_yaw[rows] = self.rng.uniform(-np.pi, np.pi, size=len(rows))
+        self.movers.reset(rows, self.rng)
+        self.target[rows] = NO_TARGET
+        self._sync_mocap()
+
+    def mark_finished(self, mask: npt.ArrayLike) -> None:
+        """Stop the clock of copies whose tree has finished (Success or Failure)."""
+        self.state.finished |= np.asarray(mask, dtype=bool)
+
+    def set_target(self, index: int, object_index: int) -> None:
+        self.target[index] = object_index
+
+    def set_actions(self, actions: npt.ArrayLike) -> None:
+        """Discrete move4 actions (N,) ints, or continuous [thrust, turn] (N, 2) in [-1, 1]."""
+        given = np.asarray(actions)
+        if given.shape == (self.n_envs,) and np.issubdtype(given.dtype, np.integer):
+            if given.min(initial=0) < 0 or given.max(initial=0) >= len(MOVE4):
+                raise ValueError(f"move4 actions must be in 0..{len(MOVE4) - 1}: {MOVE4}")
+            self._ctrl[:] = self._move4[given]
+        elif given.shape == (self.n_envs, 2):
+            controls = np.clip(given, -1.0, 1.0) * self._continuous_gain
+            self._ctrl[:, self.scene.thrust_actuator] = controls[:, 0]
+            self._ctrl[:, self.scene.turn_actuator] = controls[:, 1]
+        else:
+            raise ValueError(
+                f"actions must be ints of shape ({self.n_envs},) or floats of shape "
+                f"({self.n_envs}, 2), got {given.dtype} {given.shape}"
+            )
+
+    def step(self) -> None:
+        """Advance every copy by one decision (physics substeps, movers, rules, mocap)."""
+        self.batch.step(nstep=self.config.substeps)
+        self.movers.step(self.state, self.agent_xy, self.rng)
+        apply_rules(self.context, self.state, self.agent_xy)
+        self._sync_mocap()
+
+    def _sync_mocap(self) -> None:
+        mocap = self.scene.object_mocap
+        self._mocap[:, mocap, :2] = self.state.object_xy
+        self._mocap[:, mocap, 2] = np.where(self.state.visible, self._object_z, HIDDEN_Z)
+
+    # ---- results
+    def scores(self) -> npt.NDArray[np.float64]:
+        return score(self.config, self.rules, self.state)
+
+    # ---- observations
+    def observe_rays(self) -> npt.NDArray[np.float32]:
+        """The ray encoding of every copy, (N, R * (tags + 2)), from one ``Batch.ray`` call."""
+        return self.rays.cast(self.batch, self.agent_xy, self.agent_yaw)
+
+    def observe_group(self, name: str) -> npt.NDArray[np.float32]:
+        """One observation group for every copy, (N, size); see ``observations``."""
+        if name == "rays":
+            return self.observe_rays()
+        np.cos(self.agent_yaw, out=self._cos)
+        np.sin(self.agent_yaw, out=self._sin)
+        out = self._groups[name]
+        state = self.state
+        if name == "self":
+            args = (self.agent_velocity, self.agent_xy, self._cos, self._sin, state.holding)
+            return self_observation(*args, self.scale, out)
+        if name == "tasks":
+            tasks = len(self.rules.task_names)
+            out[:, :tasks] = state.done
+            out[:, tasks:] = state.required
+            return out
+        if name == "targets":
+            per_object = out.reshape(self.n_envs, -1, 4)
+            relative_objects(
+                state.object_xy, state.visible, self.agent_xy, self._cos, self._sin,
+                self.scale, per_object,
+            )  # fmt: skip
+            return out
+        if name == "target":
+            chosen = np.maximum(self.target, 0)
+            rows = np.arange(self.n_envs)
+            xy = state.object_xy[rows, chosen][:, None, :]
+            shown = (state.visible[rows, chosen] & (self.target != NO_TARGET))[:, None]
+            relative_objects(
+                xy, shown, self.agent_xy, self._cos, self._sin, self.scale, out[:, None, :]
+            )
+            return out
+        raise KeyError(f"unknown observation group {name!r}; valid: {', '.join(self.sizes)}")
+
+    def observe(self, groups: Sequence[str]) -> npt.NDArray[np.float32]:
+        """The named groups of every copy, concatenated in order, (N, sum of sizes)."""
+        key = tuple(groups)
+        out = self._flat.get(key)
+        if out is None:
+            unknown = unknown_groups(key)
+            if unknown:
+                raise KeyError(f"unknown observation groups {unknown}; valid: {list(self.sizes)}")
+            out = np.zeros((self.n_envs, sum(self.sizes[g] for g in key)), dtype=np.float32)
+            self._flat[key] = out
+        start = 0
+        for name in key:
+            size = self.sizes[name]
+            out[:, start : start + size] = self.observe_group(name)
+            start += size
+        return out
