@@ -44,14 +44,16 @@ REQUIRED: Any = _Required()
 
 @dataclass(frozen=True, slots=True)
 class PortSpec:
-    """A port: name, value type (``int``, ``float``, ``str``, ``bool`` or ``object`` for any),
-    direction and default (``REQUIRED`` when it must be given)."""
+    """A port: name, value type (``int``, ``float``, ``str``, ``bool``, ``Status``,
+    ``ScriptCode`` for a script, or ``object`` for any), direction, default (``REQUIRED``
+    when it must be given) and, for text ports, the allowed ``choices``."""
 
     name: str
     type: type = str
     direction: Direction = Direction.INPUT
     default: Any = REQUIRED
     description: str = ""
+    choices: tuple[str, ...] = ()
 
     @property
     def required(self) -> bool:
@@ -139,8 +141,8 @@ def register_node(
 ) -> Callable[[type], type]:
     """Class decorator that registers a custom node::
 
-        @register_node(category=Category.CONDITION, ports=(PortSpec("threshold", float),))
-        class BatteryLow(ConditionNode): ...
+    @register_node(category=Category.CONDITION, ports=(PortSpec("threshold", float),))
+    class BatteryLow(ConditionNode): ...
     """
 
     def decorate(cls: type) -> type:
@@ -166,7 +168,12 @@ def default_registry() -> Registry:
     import importlib
 
     for module in _DECLARING_MODULES:
-        importlib.import_module(module)
+        try:
+            importlib.import_module(module)
+        except ModuleNotFoundError as error:
+            # A layer not written yet declares nothing; a broken import inside it still fails.
+            if error.name != module:
+                raise
 
     if not _loaded_plugins:
         _loaded_plugins = True

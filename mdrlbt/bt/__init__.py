@@ -1,0 +1,49 @@
+"""The behavior-tree runtime: BehaviorTree.CPP v4 semantics, ticked with plain method calls.
+
+Public names for node authors::
+
+    from mdrlbt.bt import (ActionNode, ConditionNode, StatefulActionNode, ControlNode,
+                           DecoratorNode, TreeNode, Status, SUCCESS, FAILURE, RUNNING,
+                           SKIPPED, IDLE, Blackboard, Entry, Tree, ManualClock, TickError)
+
+See :mod:`mdrlbt.bt.node` for how to write a leaf, :mod:`mdrlbt.bt.blackboard` for scoping
+and :mod:`mdrlbt.compiler` for building trees from documents.
+"""
+
+from mdrlbt.bt.blackboard import UNSET, Blackboard, Entry
+from mdrlbt.bt.errors import TickError
+from mdrlbt.bt.node import (
+    ActionNode,
+    ConditionNode,
+    ControlNode,
+    DecoratorNode,
+    LeafNode,
+    StatefulActionNode,
+    TreeNode,
+)
+from mdrlbt.bt.render import render_tree
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.bt.tree import ManualClock, Tree
+
+__all__ = [
+    "FAILURE",
+    "IDLE",
+    "RUNNING",
+    "SKIPPED",
+    "SUCCESS",
+    "UNSET",
+    "ActionNode",
+    "Blackboard",
+    "ConditionNode",
+    "ControlNode",
+    "DecoratorNode",
+    "Entry",
+    "LeafNode",
+    "ManualClock",
+    "StatefulActionNode",
+    "Status",
+    "TickError",
+    "Tree",
+    "TreeNode",
+    "render_tree",
+]

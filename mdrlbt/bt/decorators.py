@@ -1,0 +1,204 @@
+"""Decorators without timers, as BehaviorTree.CPP v4 ticks them (``src/decorators/*.cpp``,
+``include/behaviortree_cpp/decorators/*.h``). Each resets its child when the child
+completes; a SKIPPED child makes the decorator return SKIPPED.
+"""
+
+from __future__ import annotations
+
+from mdrlbt.bt.node import DecoratorNode
+from mdrlbt.bt.script_ports import bind_script
+from mdrlbt.bt.sequences import child_returned_idle
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+
+
+class Inverter(DecoratorNode):
+    __slots__ = ()
+
+    def execute_tick(self) -> Status:
+        self.status = RUNNING
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self.reset_child()
+            status = FAILURE if status is SUCCESS else SUCCESS
+        elif status is IDLE:
+            raise child_returned_idle(self)  # type: ignore[arg-type]
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+
+class ForceSuccess(DecoratorNode):
+    __slots__ = ()
+    forced = SUCCESS
+
+    def execute_tick(self) -> Status:
+        self.status = RUNNING
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self.reset_child()
+            status = self.forced
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+
+class ForceFailure(ForceSuccess):
+    __slots__ = ()
+    forced = FAILURE
+
+
+class KeepRunningUntilFailure(DecoratorNode):
+    """SUCCESS of the child becomes RUNNING (the child restarts next tick); FAILURE ends it."""
+
+    __slots__ = ()
+
+    def execute_tick(self) -> Status:
+        self.status = RUNNING
+        status = self.child.execute_tick()
+        if status is FAILURE:
+            self.reset_child()
+            self.status = FAILURE
+            return FAILURE
+        if status is SUCCESS:
+            self.reset_child()
+            return RUNNING
+        if status is SKIPPED:
+            self.status = IDLE
+        return status
+
+
+class RetryUntilSuccessful(DecoratorNode):
+    """Ticks the child again after each FAILURE, up to ``num_attempts`` (-1: forever), in the
+    same tick while the child completes synchronously."""
+
+    __slots__ = ("_attempts_port", "_tries")
+
+    def setup(self) -> None:
+        self._attempts_port = self.ports["num_attempts"]
+        self._tries = 0
+
+    def execute_tick(self) -> Status:
+        attempts = self._attempts_port.get()
+        self.status = RUNNING
+        child = self.child
+        while self._tries < attempts or attempts == -1:
+            status = child.execute_tick()
+            if status is SUCCESS:
+                self._tries = 0
+                self.reset_child()
+                self.status = SUCCESS
+                return SUCCESS
+            if status is FAILURE:
+                self._tries += 1
+                attempts = self._attempts_port.get()
+                self.reset_child()
+            elif status is RUNNING:
+                return RUNNING
+            elif status is SKIPPED:
+                self.reset_child()
+                self.status = IDLE
+                return SKIPPED
+            else:
+                raise child_returned_idle(self)  # type: ignore[arg-type]
+        self._tries = 0
+        self.status = FAILURE
+        return FAILURE
+
+    def halt(self) -> None:
+        self._tries = 0
+        DecoratorNode.halt(self)
+
+
+class Repeat(DecoratorNode):
+    """Ticks the child again after each SUCCESS, ``num_cycles`` times (-1: forever); a
+    FAILURE of the child ends it with FAILURE."""
+
+    __slots__ = ("_cycles_port", "_count")
+
+    def setup(self) -> None:
+        self._cycles_port = self.ports["num_cycles"]
+        self._count = 0
+
+    def execute_tick(self) -> Status:
+        cycles = self._cycles_port.get()
+        self.status = RUNNING
+        child = self.child
+        while self._count < cycles or cycles == -1:
+            status = child.execute_tick()
+            if status is SUCCESS:
+                self._count += 1
+                self.reset_child()
+            elif status is FAILURE:
+                self._count = 0
+                self.reset_child()
+                self.status = FAILURE
+                return FAILURE
+            elif status is RUNNING:
+                return RUNNING
+            elif status is SKIPPED:
+                self.reset_child()  # the count is kept, as BT.CPP does
+                self.status = IDLE
+                return SKIPPED
+            else:
+                raise child_returned_idle(self)  # type: ignore[arg-type]
+        self._count = 0
+        self.status = SUCCESS
+        return SUCCESS
+
+    def halt(self) -> None:
+        self._count = 0
+        DecoratorNode.halt(self)
+
+
+class RunOnce(DecoratorNode):
+    """Runs the child until it completes once; afterwards returns SKIPPED (``then_skip``,
+    default) or the status the child returned, forever."""
+
+    __slots__ = ("_then_skip_port", "_done", "_result")
+
+    def setup(self) -> None:
+        self._then_skip_port = self.ports["then_skip"]
+        self._done = False
+        self._result = IDLE
+
+    def execute_tick(self) -> Status:
+        if self._done:
+            if self._then_skip_port.get():
+                return SKIPPED
+            self.status = self._result
+            return self._result
+        self.status = RUNNING
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self._done = True
+            self._result = status
+            self.reset_child()
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+
+class Precondition(DecoratorNode):
+    """Ticks the child only if the ``if`` script holds (checked until the child starts
+    RUNNING, then not again until it completes); otherwise returns ``else`` (FAILURE)."""
+
+    __slots__ = ("_condition", "_else_port", "_child_running")
+
+    def setup(self) -> None:
+        self._condition = bind_script(self, "if")
+        self._else_port = self.ports["else"]
+        self._child_running = False
+
+    def execute_tick(self) -> Status:
+        otherwise = self._else_port.get()
+        if not self._child_running and not self._condition.holds():
+            self.status = IDLE if otherwise is SKIPPED else otherwise
+            return otherwise
+        self._child_running = True
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self.reset_child()
+            self._child_running = False
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+    def halt(self) -> None:
+        self._child_running = False
+        DecoratorNode.halt(self)

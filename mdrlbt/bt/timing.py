@@ -1,0 +1,97 @@
+"""Nodes that wait: Timeout, Delay and Sleep (BT.CPP ``timeout_node.cpp``,
+``delay_node.cpp``, ``sleep_node.cpp``).
+
+BT.CPP runs timers on a thread; here time is read from the tree's clock
+(``self.tree.clock()``, seconds) on each tick, so simulated time drives them and a run is
+reproducible. A deadline counts as reached when ``clock() - start >= msec / 1000``.
+"""
+
+from __future__ import annotations
+
+from mdrlbt.bt.node import ActionNode, DecoratorNode
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+
+
+class Timeout(DecoratorNode):
+    """Halts the child and returns FAILURE when it has been RUNNING for ``msec`` or longer
+    (checked at the start of each tick, before ticking the child)."""
+
+    __slots__ = ("_msec_port", "_started", "_deadline")
+
+    def setup(self) -> None:
+        self._msec_port = self.ports["msec"]
+        self._started = False
+        self._deadline = 0.0
+
+    def execute_tick(self) -> Status:
+        clock = self.tree.clock
+        msec = self._msec_port.get()
+        if not self._started:
+            self._started = True
+            self.status = RUNNING
+            self._deadline = clock() + msec / 1000.0 if msec > 0 else -1.0
+        elif self._deadline >= 0.0 and self.child.status is RUNNING and clock() >= self._deadline:
+            self.reset_child()
+            self._started = False
+            self.status = FAILURE
+            return FAILURE
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self._started = False
+            self.reset_child()
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+    def halt(self) -> None:
+        self._started = False
+        DecoratorNode.halt(self)
+
+
+class Delay(DecoratorNode):
+    """Returns RUNNING for ``delay_msec``, then ticks the child (from the tick on which the
+    delay has elapsed) until it completes."""
+
+    __slots__ = ("_msec_port", "_started", "_deadline")
+
+    def setup(self) -> None:
+        self._msec_port = self.ports["delay_msec"]
+        self._started = False
+        self._deadline = 0.0
+
+    def execute_tick(self) -> Status:
+        clock = self.tree.clock
+        if not self._started:
+            self._started = True
+            self.status = RUNNING
+            self._deadline = clock() + self._msec_port.get() / 1000.0
+        if clock() < self._deadline:
+            return RUNNING
+        status = self.child.execute_tick()
+        if status is SUCCESS or status is FAILURE:
+            self._started = False
+            self.reset_child()
+        self.status = IDLE if status is SKIPPED else status
+        return status
+
+    def halt(self) -> None:
+        self._started = False
+        DecoratorNode.halt(self)
+
+
+class Sleep(ActionNode):
+    """RUNNING until ``msec`` have passed since its first tick, then SUCCESS."""
+
+    __slots__ = ("_msec_port", "_deadline")
+
+    def setup(self) -> None:
+        self._msec_port = self.ports["msec"]
+        self._deadline = 0.0
+
+    def tick(self) -> Status:
+        if self.status is IDLE:
+            msec = self._msec_port.get()
+            if msec <= 0:
+                return SUCCESS
+            self._deadline = self.tree.clock() + msec / 1000.0
+            return RUNNING
+        return SUCCESS if self.tree.clock() >= self._deadline else RUNNING

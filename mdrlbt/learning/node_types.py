@@ -1,0 +1,76 @@
+"""Declarations of the learning nodes (names and ports only; no torch, no mujoco).
+
+``Learn`` is a learning action node: an option whose episode starts when it is first ticked
+and ends when its goal holds (SUCCESS), fails, or runs out of ``max_steps`` (paper §4.2,
+Algorithm 2). ``LearningSequence`` and ``LearningFallback`` are learning composite nodes: a
+policy picks which child to tick next (``mode="step"``, each time one finishes) or a whole
+order at the start (``mode="order"``, the literal Algorithm 1), with the reward of §4.4.
+
+Until training attaches a brain, they compile to stand-ins that refuse to tick
+(:mod:`mdrlbt.bt.unavailable`); the trainer registers the real classes over these.
+"""
+
+from __future__ import annotations
+
+from mdrlbt.bt.registry import _DEFAULT, Category, NodeType, PortSpec
+from mdrlbt.bt.unavailable import UnavailableLearningAction, UnavailableLearningComposite
+
+LEARNING_MODES = ("step", "order")
+
+_BRAIN = PortSpec("brain", str, description="Name of the brain (policy) this node uses.")
+
+LEARN = NodeType(
+    "Learn",
+    Category.ACTION,
+    (
+        _BRAIN,
+        PortSpec("goal", str, default="", description="Scenario predicate, e.g. 'reach'."),
+        PortSpec("target", str, default="", description="Object of the goal, e.g. 'victim'."),
+        PortSpec("max_steps", int, default=0, description="Step limit; 0: none."),
+        PortSpec("success_reward", float, default=1.0, description="Reward on success."),
+        PortSpec("failure_reward", float, default=-1.0, description="Reward on failure."),
+        PortSpec("step_penalty", float, default=0.0, description="Reward added every step."),
+        PortSpec("wall_penalty", float, default=0.0, description="Reward on a wall contact."),
+        PortSpec("violation_penalty", float, default=0.0, description="Reward on a broken rule."),
+    ),
+    0,
+    0,
+    UnavailableLearningAction,
+    "Learning action node: a policy acts until the goal holds (Algorithm 2).",
+    learning=True,
+)
+
+
+def _composite(name: str, description: str) -> NodeType:
+    return NodeType(
+        name,
+        Category.CONTROL,
+        (
+            _BRAIN,
+            PortSpec(
+                "mode",
+                str,
+                default="step",
+                choices=LEARNING_MODES,
+                description="'step': choose each next child; 'order': choose a whole order.",
+            ),
+            PortSpec("time_reward", float, default=0.0, description="Reward per second."),
+        ),
+        1,
+        None,
+        UnavailableLearningComposite,
+        description,
+        learning=True,
+    )
+
+
+LEARNING_SEQUENCE = _composite(
+    "LearningSequence", "Learning composite node: learns the order of its children."
+)
+LEARNING_FALLBACK = _composite(
+    "LearningFallback", "Learning composite node: learns which child to try first."
+)
+LEARNING_TYPES = (LEARN, LEARNING_SEQUENCE, LEARNING_FALLBACK)
+
+for _node_type in LEARNING_TYPES:
+    _DEFAULT.add(_node_type, replace=True)
