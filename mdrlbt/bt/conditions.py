@@ -58,7 +58,9 @@ class _ConditionsMixin:
                 result = FAILURE
             elif scripts.success_if is not None and scripts.success_if.holds():
                 result = SUCCESS
-            elif scripts.skip_if is not None and scripts.skip_if.holds() or scripts.while_true is not None and not scripts.while_true.holds():
+            elif (scripts.skip_if is not None and scripts.skip_if.holds()) or (
+                scripts.while_true is not None and not scripts.while_true.holds()
+            ):
                 result = SKIPPED
         elif (
             self.status is RUNNING
