@@ -58,8 +58,15 @@ class TreeDocument:
     """A whole file: format version, name, scenario, brains, named trees and the main tree.
 
     ``trees`` maps a tree ID to its root node; ``main_tree`` names the one to execute (YAML's
-    ``root`` is the tree named ``main_tree``). ``node_models`` holds ``TreeNodesModel``
-    entries as given (kind -> port names), ``includes`` the resolved include paths in order.
+    ``root`` is the tree named ``main_tree``; the main tree comes first in ``trees``, the
+    others follow in file order). ``includes`` holds the included files in the order read.
+
+    ``node_models`` holds BT.CPP ``<TreeNodesModel>`` entries (YAML ``node_models:``): node
+    ID -> ``{"category": "Action"|"Condition"|"Control"|"Decorator"|"SubTree",
+    "ports": {port: {"direction": "input"|"output"|"inout", "type"?: str, "default"?: str,
+    "description"?: str}}, "attributes"?: {name: str}}`` where ``attributes`` keeps other XML
+    attributes of the model element (Groot2's ``editable``...). ``node_model_pos`` gives
+    where each entry was declared.
     """
 
     path: str
@@ -72,6 +79,7 @@ class TreeDocument:
     trees: dict[str, NodeDoc] = field(default_factory=dict)
     node_models: dict[str, dict[str, Any]] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)
+    node_model_pos: dict[str, SourcePos] = field(default_factory=dict)
 
     @property
     def root(self) -> NodeDoc:
@@ -86,15 +94,27 @@ def node_identity(node: NodeDoc) -> tuple[Any, ...]:
     )
 
 
+def data_identity(value: Any) -> Any:
+    """Plain data compared by type and value (``1``, ``1.0`` and ``True`` differ), with
+    mappings compared regardless of key order."""
+    if isinstance(value, dict):
+        return ("map", tuple(sorted((str(k), data_identity(v)) for k, v in value.items())))
+    if isinstance(value, list | tuple):
+        return ("seq", tuple(data_identity(v) for v in value))
+    return (type(value).__name__, repr(value))
+
+
 def document_identity(doc: TreeDocument) -> tuple[Any, ...]:
-    """Everything that makes a document what it is, without source positions."""
+    """Everything that makes a document what it is, without source positions or the files
+    it was read from (a multi-file XML tree and its one-file YAML conversion are the same)."""
     return (
         doc.version,
         doc.name,
         doc.scenario,
         doc.main_tree,
-        tuple((name, repr(b.settings)) for name, b in doc.brains.items()),
+        tuple((name, data_identity(b.settings)) for name, b in doc.brains.items()),
         tuple((tree_id, node_identity(root)) for tree_id, root in doc.trees.items()),
+        data_identity(doc.node_models),
     )
 
 

@@ -1,0 +1,186 @@
+"""XML text to a small tree of positioned elements, parsed with defusedxml.
+
+Security: the parser refuses any ``<!DOCTYPE>``, so no entity can be declared (no "billion
+laughs" expansion) and no external entity or DTD is fetched. Nesting deeper than
+``MAX_DEPTH`` is refused.
+
+Positions: expat reports where each element starts (its ``<``); the column of every
+attribute, and of its value, is found by scanning the element's start tag in the source
+text, so a diagnostic about an attribute points at the attribute itself.
+"""
+
+from __future__ import annotations
+
+import re
+import xml.sax
+import xml.sax.handler
+from dataclasses import dataclass, field
+
+from defusedxml.common import DefusedXmlException, DTDForbidden
+from defusedxml.expatreader import DefusedExpatParser
+
+from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
+from mdrlbt.dsl.source import SourceText
+
+MAX_DEPTH = 100
+_DECLARED_ENCODING = re.compile(r"""<\?xml[^>]*?encoding\s*=\s*["']([^"']*)["']""")
+_ATTRIBUTE = re.compile(r"""\s+([^\s=/>]+)\s*=\s*(?:"([^"]*)"|'([^']*)')""")
+
+
+@dataclass(slots=True)
+class XAttr:
+    """An attribute: its value, where its name is, and the raw source text of its value
+    (``None`` when it cannot be located, so item columns fall back to ``pos``)."""
+
+    value: str
+    pos: SourcePos
+    raw: str | None = None
+    value_offset: int = -1
+
+
+@dataclass(slots=True)
+class XElement:
+    tag: str
+    pos: SourcePos
+    attrs: dict[str, XAttr] = field(default_factory=dict)
+    children: list[XElement] = field(default_factory=list)
+    text: str = ""
+    text_pos: SourcePos | None = None
+
+
+class _Stop(Exception):
+    pass
+
+
+class _Handler(xml.sax.handler.ContentHandler):
+    def __init__(self, source: SourceText, parser: DefusedExpatParser) -> None:
+        super().__init__()
+        self.source = source
+        self.parser = parser
+        self.stack: list[XElement] = []
+        self.root: XElement | None = None
+        self.diagnostics: list[Diagnostic] = []
+
+    def here(self) -> SourcePos:
+        return SourcePos(
+            self.source.path, self.parser.getLineNumber(), self.parser.getColumnNumber() + 1
+        )
+
+    def startElement(self, name: str, attrs: xml.sax.xmlreader.AttributesImpl) -> None:  # noqa: N802
+        pos = self.here()
+        if len(self.stack) >= MAX_DEPTH:
+            self.diagnostics.append(
+                Diagnostic(
+                    pos,
+                    f"elements nested deeper than {MAX_DEPTH} levels",
+                    "flatten the tree with <SubTree>",
+                    "xml.depth",
+                )
+            )
+            raise _Stop
+        element = XElement(name, pos)
+        located = _locate_attributes(self.source, pos, name)
+        for key in attrs.getNames():
+            where = located.get(key)
+            if where is None:
+                element.attrs[key] = XAttr(attrs.getValue(key), pos)
+            else:
+                name_offset, value_offset, raw = where
+                element.attrs[key] = XAttr(
+                    attrs.getValue(key), self.source.pos_at(name_offset), raw, value_offset
+                )
+        if self.stack:
+            self.stack[-1].children.append(element)
+        else:
+            self.root = element
+        self.stack.append(element)
+
+    def endElement(self, name: str) -> None:  # noqa: N802
+        self.stack.pop()
+
+    def characters(self, content: str) -> None:
+        if self.stack:
+            element = self.stack[-1]
+            if element.text_pos is None and content.strip():
+                element.text_pos = self.here()
+            element.text += content
+
+
+def _locate_attributes(
+    source: SourceText, pos: SourcePos, tag: str
+) -> dict[str, tuple[int, int, str]]:
+    """Attribute name -> (offset of the name, offset of the value, raw value text)."""
+    start = source.offset_of(pos.line, pos.column)
+    text = source.text
+    if not text.startswith("<" + tag, start):
+        return {}
+    found: dict[str, tuple[int, int, str]] = {}
+    cursor = start + 1 + len(tag)
+    while True:
+        match = _ATTRIBUTE.match(text, cursor)
+        if match is None:
+            return found
+        quoted = 2 if match.group(2) is not None else 3
+        found[match.group(1)] = (match.start(1), match.start(quoted), match.group(quoted))
+        cursor = match.end()
+
+
+def _encoding_problem(source: SourceText) -> Diagnostic | None:
+    declared = _DECLARED_ENCODING.match(source.text)
+    if declared is None or declared.group(1).lower().replace("_", "-") in ("utf-8", "utf8"):
+        return None
+    return Diagnostic(
+        source.pos_at(declared.start(1)),
+        f"encoding '{declared.group(1)}' is not supported",
+        'tree files are UTF-8: write encoding="UTF-8" and save the file as UTF-8',
+        "xml.encoding",
+    )
+
+
+def parse_xml(source: SourceText) -> tuple[XElement | None, list[Diagnostic]]:
+    """The file's root element as a positioned tree (``None`` if it cannot be parsed)."""
+    problem = _encoding_problem(source)
+    if problem is not None:
+        return None, [problem]
+    parser = DefusedExpatParser(forbid_dtd=True, forbid_entities=True, forbid_external=True)
+    handler = _Handler(source, parser)
+    parser.setContentHandler(handler)
+    try:
+        parser.feed(source.text.encode("utf-8"))
+        parser.close()
+    except _Stop:
+        return None, handler.diagnostics
+    except xml.sax.SAXParseException as error:
+        pos = SourcePos(source.path, error.getLineNumber(), error.getColumnNumber() + 1)
+        message = error.getMessage()
+        if message == "no element found" and not source.text.strip():
+            return None, [
+                Diagnostic(pos, "empty file", 'start with <root BTCPP_format="4">', "xml.empty")
+            ]
+        return None, [
+            Diagnostic(
+                pos,
+                f"invalid XML: {message}",
+                "check the tags, quotes and '&' (write &amp;) near this place",
+                "xml.syntax",
+            )
+        ]
+    except DTDForbidden:
+        return None, [
+            Diagnostic(
+                handler.here(),
+                "a <!DOCTYPE> is not allowed",
+                "tree files cannot declare entities or load external files; remove the DOCTYPE",
+                "xml.dtd",
+            )
+        ]
+    except DefusedXmlException as error:
+        return None, [
+            Diagnostic(
+                handler.here(),
+                f"refused: {type(error).__name__}",
+                "tree files cannot declare entities or load external files",
+                "xml.entity",
+            )
+        ]
+    return handler.root, handler.diagnostics

@@ -1,0 +1,118 @@
+"""A ``TreeDocument`` written as BehaviorTree.CPP v4 XML that reads back identical.
+
+Every node is written as ``<Kind .../>`` (BT.CPP accepts the ID as element name), trees in
+document order with the main tree first, then the brains and the node models. A document
+read from several files is written as one file.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from mdrlbt.dsl.model import FORMAT_VERSION, NodeDoc, TreeDocument
+from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainWriteError, split_settings
+
+INDENT = "  "
+_ESCAPES = {
+    "&": "&amp;",
+    "<": "&lt;",
+    ">": "&gt;",
+    '"': "&quot;",
+    "\t": "&#9;",
+    "\n": "&#10;",
+    "\r": "&#13;",
+}
+
+
+def xml_attr_text(value: str) -> str:
+    """``value`` escaped for a double-quoted attribute, whitespace kept exactly."""
+    return "".join(_ESCAPES.get(char, char) for char in value)
+
+
+def xml_text(value: str) -> str:
+    return value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _attrs(pairs: list[tuple[str, str]]) -> str:
+    return "".join(f' {name}="{xml_attr_text(value)}"' for name, value in pairs)
+
+
+def _write_node(node: NodeDoc, depth: int, lines: list[str]) -> None:
+    pad = INDENT * depth
+    attrs = _attrs([(name, attr.value) for name, attr in node.attrs.items()])
+    if not node.children:
+        lines.append(f"{pad}<{node.kind}{attrs}/>")
+        return
+    lines.append(f"{pad}<{node.kind}{attrs}>")
+    for child in node.children:
+        _write_node(child, depth + 1, lines)
+    lines.append(f"{pad}</{node.kind}>")
+
+
+def _write_settings(
+    tag: str,
+    first: list[tuple[str, str]],
+    data: dict[str, Any],
+    top: bool,
+    depth: int,
+    lines: list[str],
+) -> None:
+    attrs, elements = split_settings(data, top)
+    pad = INDENT * depth
+    head = f"{pad}<{tag}{_attrs(first + attrs)}"
+    if not elements:
+        lines.append(head + "/>")
+        return
+    lines.append(head + ">")
+    for name, nested in elements:
+        _write_settings(name, [], nested, False, depth + 1, lines)
+    lines.append(f"{pad}</{tag}>")
+
+
+def _write_models(doc: TreeDocument, lines: list[str]) -> None:
+    lines.append(f"{INDENT}<TreeNodesModel>")
+    for node_id, model in doc.node_models.items():
+        extra = list(model.get("attributes", {}).items())
+        head = f"{INDENT * 2}<{model['category']}{_attrs([('ID', node_id), *extra])}"
+        ports = model.get("ports", {})
+        if not ports:
+            lines.append(head + "/>")
+            continue
+        lines.append(head + ">")
+        for port, spec in ports.items():
+            tag = f"{spec['direction']}_port"
+            pairs = [("name", port)] + [(k, spec[k]) for k in ("type", "default") if k in spec]
+            description = spec.get("description")
+            text = f">{xml_text(description)}</{tag}>" if description else "/>"
+            lines.append(f"{INDENT * 3}<{tag}{_attrs(pairs)}{text}")
+        lines.append(f"{INDENT * 2}</{model['category']}>")
+    lines.append(f"{INDENT}</TreeNodesModel>")
+
+
+def write_xml(doc: TreeDocument) -> str:
+    """The document as XML text; ``BrainWriteError`` if a brain holds what XML cannot."""
+    root_attrs = [
+        ("BTCPP_format", "4"),
+        ("main_tree_to_execute", doc.main_tree),
+        ("mdrlbt", str(FORMAT_VERSION)),
+    ]
+    root_attrs += [
+        (key, value) for key in ("name", "scenario") if (value := getattr(doc, key)) is not None
+    ]
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', f"<root{_attrs(root_attrs)}>"]
+    if doc.brains:
+        lines.append(f"{INDENT}<Brains>")
+        for name, brain in doc.brains.items():
+            try:
+                _write_settings("Brain", [(BRAIN_ID, name)], brain.settings, True, 2, lines)
+            except BrainWriteError as error:
+                raise BrainWriteError(f"brain '{name}': {error}") from None
+        lines.append(f"{INDENT}</Brains>")
+    for tree_id, tree in doc.trees.items():
+        lines.append(f'{INDENT}<BehaviorTree ID="{xml_attr_text(tree_id)}">')
+        _write_node(tree, 2, lines)
+        lines.append(f"{INDENT}</BehaviorTree>")
+    if doc.node_models:
+        _write_models(doc, lines)
+    lines.append("</root>")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,147 @@
+"""A ``TreeDocument`` written as YAML, in one canonical layout that reads back identical.
+
+Leaves go on one line (``- Learn: {name: save_victim, brain: navigator}``), composites list
+their ``children:``, decorators their ``child:``. The main tree is ``root:``, every other
+tree goes under ``subtrees:`` (a multi-file XML tree becomes one YAML file this way).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection
+from typing import Any
+
+from mdrlbt.dsl.model import FORMAT_VERSION, NodeDoc, TreeDocument
+from mdrlbt.dsl.scalars import write_text, write_value
+
+INDENT = "  "
+FLOW_WIDTH = 96
+BTCPP_DECORATORS = frozenset(
+    {
+        "Inverter",
+        "ForceSuccess",
+        "ForceFailure",
+        "Repeat",
+        "RetryUntilSuccessful",
+        "KeepRunningUntilFailure",
+        "Delay",
+        "Timeout",
+        "RunOnce",
+        "Precondition",
+        "SkipUnlessUpdated",
+        "WaitValueUpdate",
+        "LoopInt",
+        "LoopDouble",
+        "LoopString",
+        "LoopBool",
+    }
+)
+
+
+def decorator_kinds(doc: TreeDocument) -> frozenset[str]:
+    """Kinds written with ``child:``: BT.CPP's decorators, the registry's, the file's own."""
+    kinds = set(BTCPP_DECORATORS)
+    try:
+        from mdrlbt.bt.registry import Category, default_registry
+
+        kinds.update(t.name for t in default_registry() if t.category == Category.DECORATOR)
+    except ImportError:
+        pass  # the node-type declarations are not all there yet: BT.CPP's names suffice
+    kinds.update(k for k, m in doc.node_models.items() if m.get("category") == "Decorator")
+    return frozenset(kinds)
+
+
+def _flow_node(node: NodeDoc) -> str:
+    if not node.attrs:
+        return write_text(node.kind)
+    attrs = ", ".join(f"{write_text(k)}: {write_text(a.value)}" for k, a in node.attrs.items())
+    return f"{write_text(node.kind)}: {{{attrs}}}"
+
+
+def _write_node(node: NodeDoc, column: int, lines: list[str], decorators: Collection[str]) -> str:
+    """Append the lines of ``node``'s body (for a key at ``column``); return the key's text."""
+    if not node.children:
+        flow = _flow_node(node)
+        if not node.attrs or column + len(flow) <= FLOW_WIDTH:
+            return flow
+    pad = " " * (column + 2)
+    lines.extend(f"{pad}{write_text(k)}: {write_text(a.value)}" for k, a in node.attrs.items())
+    if len(node.children) == 1 and node.kind in decorators:
+        nested: list[str] = []
+        head = _write_node(node.children[0], column + 4, nested, decorators)
+        if nested or node.children[0].attrs:
+            lines.append(f"{pad}child:")
+            lines.append(f"{pad}{INDENT}{head}")
+            lines.extend(nested)
+        else:
+            lines.append(f"{pad}child: {head}")
+    elif node.children:
+        lines.append(f"{pad}children:")
+        for child in node.children:
+            nested = []
+            head = _write_node(child, column + 6, nested, decorators)
+            lines.append(f"{pad}{INDENT}- {head}")
+            lines.extend(nested)
+    return f"{write_text(node.kind)}:"
+
+
+def _write_data(value: Any, depth: int, lines: list[str]) -> str:
+    """Append the lines of ``value`` below a key; return what follows ``key:`` on its line."""
+    if isinstance(value, dict):
+        if not value:
+            return " {}"
+        lines.extend(_data_block(value, depth))
+        return ""
+    if isinstance(value, list):
+        if all(not isinstance(item, dict | list) for item in value):
+            return " [" + ", ".join(write_value(item) for item in value) + "]"
+        for item in value:
+            nested: list[str] = []
+            head = _write_data(item, depth + 1, nested)
+            lines.append(f"{INDENT * depth}-{head}")
+            lines.extend(nested)
+        return ""
+    return " " + write_value(value)
+
+
+def _data_block(value: dict[str, Any], depth: int) -> list[str]:
+    lines: list[str] = []
+    for key, item in value.items():
+        nested: list[str] = []
+        head = _write_data(item, depth + 1, nested)
+        lines.append(f"{INDENT * depth}{write_text(str(key))}:{head}")
+        lines.extend(nested)
+    return lines
+
+
+def write_yaml(doc: TreeDocument) -> str:
+    """The document as YAML text."""
+    lines = [f"mdrlbt: {FORMAT_VERSION}"]
+    if doc.name is not None:
+        lines.append(f"name: {write_text(doc.name)}")
+    if doc.scenario is not None:
+        lines.append(f"scenario: {write_text(doc.scenario)}")
+    if doc.main_tree != "main":
+        lines.append(f"main_tree: {write_text(doc.main_tree)}")
+    if doc.brains:
+        lines.append("brains:")
+        for name, brain in doc.brains.items():
+            lines.append(f"{INDENT}{write_text(name)}:" + (" {}" if not brain.settings else ""))
+            lines.extend(_data_block(brain.settings, 2))
+    if doc.node_models:
+        lines.append("node_models:")
+        lines.extend(_data_block(doc.node_models, 1))
+    decorators = decorator_kinds(doc)
+    subtrees = [(tree_id, tree) for tree_id, tree in doc.trees.items() if tree_id != doc.main_tree]
+    if doc.main_tree in doc.trees:
+        nested: list[str] = []
+        head = _write_node(doc.trees[doc.main_tree], 2, nested, decorators)
+        lines.append(f"root:\n{INDENT}{head}")
+        lines.extend(nested)
+    if subtrees:
+        lines.append("subtrees:")
+        for tree_id, tree in subtrees:
+            nested = []
+            head = _write_node(tree, 4, nested, decorators)
+            lines.append(f"{INDENT}{write_text(tree_id)}:\n{INDENT * 2}{head}")
+            lines.extend(nested)
+    return "\n".join(lines) + "\n"
