@@ -188,6 +188,17 @@ class World:
         """Stop the clock of copies whose tree has finished (Success or Failure)."""
         self.state.finished |= np.asarray(mask, dtype=bool)
 
+    def pose_agent(self, index: int, xy: tuple[float, float], yaw: float = 0.0) -> None:
+        """Put copy ``index``'s agent at rest at ``xy`` facing ``yaw`` (scripted set-ups)."""
+        self.agent_xy[index] = xy
+        self.agent_yaw[index] = yaw
+        self.agent_velocity[index] = 0.0
+
+    def move_object(self, index: int, object_index: int, xy: tuple[float, float]) -> None:
+        """Put an object of copy ``index`` at ``xy`` (scripted set-ups)."""
+        self.state.object_xy[index, object_index] = xy
+        self._sync_mocap()
+
     def set_target(self, index: int, object_index: int) -> None:
         self.target[index] = object_index
 
