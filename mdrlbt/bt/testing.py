@@ -1,0 +1,122 @@
+"""Tools for tests of trees: build documents in code, and a scripted leaf that returns a
+given sequence of statuses and records every tick and halt.
+
+    doc = document(node("Sequence", node("Scripted", name="a", statuses="R,S"), ...))
+    tree = compile_tree(doc, testing_registry()).instantiate(context=Recorder())
+
+Positions are those of an XML file written one node per line: node ``k`` (pre-order,
+counting from 1 over all trees) is on line ``k + 1``, column 1; its attributes follow
+``<Kind`` on that line, and an attribute's ``pos`` is where its value's text starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from mdrlbt.bt.node import ActionNode
+from mdrlbt.bt.registry import Category, NodeType, PortSpec, Registry, default_registry
+from mdrlbt.bt.status import FAILURE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.dsl.diagnostics import SourcePos
+from mdrlbt.dsl.model import Attribute, BrainDoc, NodeDoc, TreeDocument
+
+TEST_FILE = "tree.xml"
+_LETTERS = {"S": SUCCESS, "F": FAILURE, "R": RUNNING, "K": SKIPPED}
+
+
+@dataclass
+class Recorder:
+    """The context of a test tree: what scripted leaves did, in order."""
+
+    events: list[str] = field(default_factory=list)
+
+    def take(self) -> list[str]:
+        events, self.events = self.events, []
+        return events
+
+
+class ScriptedLeaf(ActionNode):
+    """Returns the statuses of its ``statuses`` port (``S``, ``F``, ``R``, ``K`` for
+    SKIPPED), one per tick, repeating the last; logs ``name:S`` per tick and ``name:halt``."""
+
+    __slots__ = ("_plan", "_next")
+
+    def setup(self) -> None:
+        self._plan = [_LETTERS[letter.strip()] for letter in self.get_input("statuses").split(",")]
+        self._next = 0
+
+    def tick(self) -> Status:
+        status = self._plan[min(self._next, len(self._plan) - 1)]
+        self._next += 1
+        self.tree.context.events.append(f"{self.name}:{status.name[0]}")
+        return status
+
+    def halt(self) -> None:
+        self.tree.context.events.append(f"{self.name}:halt")
+        super().halt()
+
+
+SCRIPTED = NodeType(
+    "Scripted",
+    Category.ACTION,
+    (PortSpec("statuses", str, default="S"),),
+    factory=ScriptedLeaf,
+    description="Test leaf returning a scripted sequence of statuses.",
+)
+
+
+def testing_registry() -> Registry:
+    registry = default_registry().copy()
+    registry.add(SCRIPTED, replace=True)
+    return registry
+
+
+def node(kind: str, *children: NodeDoc, **attrs: Any) -> NodeDoc:
+    """A NodeDoc; positions are assigned by :func:`document`. ``if_``/``else_`` stand for
+    the Python keywords ``if``/``else``."""
+    built = NodeDoc(kind, SourcePos(TEST_FILE, 0, 1), children=list(children))
+    for name, value in attrs.items():
+        built.attrs[name.rstrip("_")] = Attribute(str(value), SourcePos(TEST_FILE, 0, 0))
+    return built
+
+
+def _place(root: NodeDoc, first_line: int) -> int:
+    line = first_line
+    stack = [root]
+    while stack:
+        current = stack.pop()
+        current.pos = SourcePos(TEST_FILE, line, 1)
+        column = 2 + len(current.kind)
+        for name, attribute in current.attrs.items():
+            value_column = column + 1 + len(name) + 2
+            attribute.pos = SourcePos(TEST_FILE, line, value_column)
+            column = value_column + len(attribute.value) + 1
+        line += 1
+        stack.extend(reversed(current.children))
+    return line
+
+
+def document(
+    root: NodeDoc,
+    trees: dict[str, NodeDoc] | None = None,
+    brains: dict[str, dict[str, Any]] | None = None,
+) -> TreeDocument:
+    """A TreeDocument with ``root`` as tree ``main``, other ``trees`` after it, and
+    ``brains`` (name -> settings; positions after the trees, one key per line)."""
+    doc = TreeDocument(TEST_FILE, SourcePos(TEST_FILE, 1, 1))
+    doc.trees = {"main": root, **(trees or {})}
+    line = 2
+    for tree_root in doc.trees.values():
+        line = _place(tree_root, line)
+    for name, settings in (brains or {}).items():
+        brain = BrainDoc(name, SourcePos(TEST_FILE, line, 1), dict(settings))
+        line += 1
+        for key, value in settings.items():
+            brain.key_pos[key] = SourcePos(TEST_FILE, line, 3)
+            line += 1
+            if isinstance(value, dict):
+                for inner in value:
+                    brain.key_pos[f"{key}.{inner}"] = SourcePos(TEST_FILE, line, 5)
+                    line += 1
+        doc.brains[name] = brain
+    return doc
