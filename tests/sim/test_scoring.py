@@ -8,7 +8,7 @@ import pytest
 from mdrlbt.sim.world import World
 
 # required, done, wall contacts, violations (hazard, wrong_item, order), score
-FIRE_RESCUE_3_CASES = [
+CASES = [
     ([1, 1, 1, 1, 1, 1, 1], [1, 1, 1, 1, 1, 1, 1], 0, [0, 0, 0], 100.0),
     ([1, 1, 1, 1, 1, 1, 1], [1, 1, 1, 1, 1, 1, 0], 0, [0, 0, 0], 600.0 / 7.0),
     ([0, 0, 1, 0, 0, 1, 1], [0, 0, 1, 0, 0, 1, 1], 3, [0, 0, 0], 97.0),
@@ -18,9 +18,7 @@ FIRE_RESCUE_3_CASES = [
 ]
 
 
-@pytest.mark.parametrize(
-    ("required", "done", "walls", "violations", "expected"), FIRE_RESCUE_3_CASES
-)
+@pytest.mark.parametrize(("required", "done", "walls", "violations", "expected"), CASES)
 def test_fire_rescue_3_scores(
     required: list[int], done: list[int], walls: int, violations: list[int], expected: float
 ) -> None:
