@@ -1,0 +1,257 @@
+"""The ``mdrlbt`` command line: validate, show, convert, schema, tick (and commands added by
+other modules: train, eval, render, plot, experiment).
+
+Importing this module loads typer and nothing heavy: every command imports what it needs
+when it runs, so ``mdrlbt validate`` never loads torch or mujoco.
+
+Adding a command: write a module among ``COMMAND_MODULES`` with a function
+``register(app: typer.Typer) -> None`` that adds its commands (``@app.command()``) and
+imports torch, mujoco and the like inside the command functions, not at module level.
+
+Exit codes: 0 success, 2 invalid input (diagnostics printed) or usage error, 1 an
+unexpected error (one line; ``--debug`` shows the traceback).
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import json
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+if TYPE_CHECKING:
+    from mdrlbt.dsl.diagnostics import Diagnostic
+    from mdrlbt.dsl.model import TreeDocument
+
+COMMAND_MODULES = (
+    "mdrlbt.commands.train",
+    "mdrlbt.commands.evaluate",
+    "mdrlbt.commands.render",
+    "mdrlbt.commands.plot",
+    "mdrlbt.commands.experiment",
+)
+EXIT_INVALID = 2
+EXIT_FAILED = 1
+
+app = typer.Typer(
+    name="mdrlbt",
+    help="Behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+class OutputFormat(StrEnum):
+    TEXT = "text"
+    JSON = "json"
+
+
+class TreeFormat(StrEnum):
+    YAML = "yaml"
+    XML = "xml"
+
+
+@app.callback()
+def _options(
+    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of errors.")] = False,
+) -> None:
+    """Behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes."""
+
+
+def _print_diagnostics(diagnostics: list[Diagnostic], err: bool) -> None:
+    for diagnostic in diagnostics:
+        typer.echo(str(diagnostic), err=err)
+
+
+def _load(path: Path) -> TreeDocument:
+    """The document at ``path``, or its diagnostics on stderr and exit code 2."""
+    from mdrlbt.dsl.loader import has_errors, read_document
+
+    doc, diagnostics = read_document(str(path))
+    if doc is None or has_errors(diagnostics):
+        _print_diagnostics(diagnostics, err=True)
+        raise typer.Exit(EXIT_INVALID)
+    _print_diagnostics(diagnostics, err=True)  # warnings
+    return doc
+
+
+def _file_diagnostics(path: str) -> list[Diagnostic]:
+    from mdrlbt.dsl.loader import has_errors, read_document
+
+    doc, diagnostics = read_document(path)
+    if doc is None or has_errors(diagnostics):
+        return diagnostics
+    from mdrlbt.compiler import check
+
+    return diagnostics + check(doc)
+
+
+@app.command()
+def validate(
+    files: Annotated[list[Path], typer.Argument(help="Tree files (.yaml, .yml, .xml).")],
+    output: Annotated[
+        OutputFormat, typer.Option("--format", help="text: file:line:col lines; json: a list.")
+    ] = OutputFormat.TEXT,
+) -> None:
+    """Check tree files: print every problem as file:line:col; exit 2 if any is an error."""
+    from mdrlbt.dsl.loader import has_errors
+
+    found = [d for path in files for d in _file_diagnostics(str(path))]
+    if output is OutputFormat.JSON:
+        typer.echo(json.dumps([d.as_json() for d in found], indent=2))
+    else:
+        _print_diagnostics(found, err=False)
+        for path in files:
+            if not has_errors([d for d in found if d.pos.file == str(path)]):
+                typer.echo(f"{path}: ok")
+    if has_errors(found):
+        raise typer.Exit(EXIT_INVALID)
+
+
+@app.command()
+def show(
+    file: Annotated[Path, typer.Argument(help="A tree file.")],
+    dot: Annotated[Path | None, typer.Option("--dot", help="Also write Graphviz DOT here.")] = None,
+) -> None:
+    """Draw the tree in the terminal, learning nodes highlighted with their brain."""
+    from rich.console import Console
+
+    from mdrlbt.display import dot_graph, rich_tree
+
+    doc = _load(file)
+    Console().print(rich_tree(doc))
+    if dot is not None:
+        dot.write_text(dot_graph(doc), encoding="utf-8")
+
+
+@app.command()
+def convert(
+    file: Annotated[Path, typer.Argument(help="A tree file.")],
+    to: Annotated[
+        TreeFormat | None, typer.Option("--to", help="Target format (default: from -o).")
+    ] = None,
+    out: Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")] = None,
+) -> None:
+    """Convert between YAML and BehaviorTree.CPP XML without loss (includes are inlined)."""
+    from mdrlbt.dsl.convert import write_document
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.dsl.loader import tree_format
+
+    target = to.value if to is not None else tree_format(str(out)) if out is not None else None
+    if target is None:
+        raise typer.BadParameter(
+            "give --to yaml or --to xml (or -o with a .yaml/.xml name)", param_hint="--to"
+        )
+    doc = _load(file)
+    try:
+        text = write_document(doc, target)
+    except DiagnosticError as error:
+        _print_diagnostics(error.diagnostics, err=True)
+        raise typer.Exit(EXIT_INVALID) from None
+    if out is None:
+        typer.echo(text, nl=False)
+    else:
+        out.write_text(text, encoding="utf-8")
+
+
+@app.command()
+def schema(
+    out: Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")] = None,
+) -> None:
+    """Print the JSON Schema (draft 2020-12) of the YAML tree format for editors."""
+    from mdrlbt.bt.registry import default_registry
+    from mdrlbt.dsl.schema import tree_schema
+
+    text = json.dumps(tree_schema(default_registry()), indent=2) + "\n"
+    if out is None:
+        typer.echo(text, nl=False)
+    else:
+        out.write_text(text, encoding="utf-8")
+
+
+def _blackboard_entries(entries: list[str]) -> dict[str, object]:
+    from mdrlbt.dsl.scalars import construct, resolve_plain
+
+    values: dict[str, object] = {}
+    for entry in entries:
+        key, sep, text = entry.partition("=")
+        if not sep or not key:
+            raise typer.BadParameter(f"'{entry}' is not key=value", param_hint="--blackboard")
+        values[key] = construct(resolve_plain(text), text)
+    return values
+
+
+@app.command()
+def tick(
+    file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.")],
+    ticks: Annotated[int, typer.Option("--ticks", min=1, help="How many ticks.")] = 1,
+    blackboard: Annotated[
+        list[str] | None,
+        typer.Option("--blackboard", "-b", help="Initial entry key=value (YAML scalar rules)."),
+    ] = None,
+) -> None:
+    """Tick the main tree and print the root's status after each tick."""
+    from mdrlbt.bt.blackboard import Blackboard
+    from mdrlbt.compiler import compile_tree
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+
+    entries = _blackboard_entries(blackboard or [])
+    doc = _load(file)
+    try:
+        blueprint = compile_tree(doc)
+    except DiagnosticError as error:
+        _print_diagnostics(error.diagnostics, err=True)
+        raise typer.Exit(EXIT_INVALID) from None
+    board = Blackboard()
+    for key, value in entries.items():
+        board.set(key, value)
+    tree = blueprint.instantiate(blackboard=board)
+    for index in range(1, ticks + 1):
+        typer.echo(f"tick {index}: {tree.tick_once().name}")
+
+
+_registered: list[str] = []
+
+
+def _register_command_modules() -> None:
+    if _registered:
+        return
+    _registered.append("done")
+    for name in COMMAND_MODULES:
+        try:
+            found = importlib.util.find_spec(name)
+        except ModuleNotFoundError:
+            found = None
+        if found is not None:
+            importlib.import_module(name).register(app)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """The console script: runs a command and turns every failure into an exit code."""
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+
+    args = sys.argv[1:] if argv is None else argv
+    debug = "--debug" in args
+    try:
+        _register_command_modules()
+        app(args=args, prog_name="mdrlbt")  # exits itself: 0, 2 for usage, a command's code
+    except DiagnosticError as error:
+        _print_diagnostics(error.diagnostics, err=True)
+        sys.exit(EXIT_INVALID)
+    except Exception as error:  # any failure: one line for users, the traceback with --debug
+        if debug:
+            raise
+        first_line = str(error).splitlines()[0] if str(error) else ""
+        typer.echo(f"mdrlbt: error: {type(error).__name__}: {first_line}", err=True)
+        typer.echo("(run with --debug to see the traceback)", err=True)
+        sys.exit(EXIT_FAILED)
+
+
+if __name__ == "__main__":
+    main()
