@@ -9,8 +9,11 @@ The tree (both libraries, same shape and the same leaf pattern):
 
 Leaves cycle through their pattern, one entry per tick, so every tick visits a different mix
 of RUNNING, SUCCESS and FAILURE paths. Rounds alternate between the two libraries; the
-medians are printed with their ratio. py_trees is ticked with ``root.tick_once()`` (no\n``BehaviourTree`` wrapper, no visitors), its fastest path. Also times ``Blueprint.instantiate()`` for 1000
-instances. Run: ``python bench/bench_tick.py [--ticks N] [--rounds R]``.
+medians are printed with their ratio. py_trees is ticked with ``root.tick_once()`` (no
+``BehaviourTree`` wrapper, no visitors), its fastest path. Also times
+``Blueprint.instantiate()`` for 1000 instances.
+
+Run: ``python bench/bench_tick.py [--ticks N] [--rounds R]``.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import py_trees
 from mdrlbt.bt import ActionNode, ConditionNode, Status
 from mdrlbt.bt.registry import Category, NodeType, PortSpec
 from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS
-from mdrlbt.bt.testing import document, node, testing_registry
+from mdrlbt.bt.testing import document, node, scripted_registry
 from mdrlbt.compiler import compile_tree
 
 PATTERNS = {
@@ -77,7 +80,7 @@ class PyTreesCycling(py_trees.behaviour.Behaviour):
 
 
 def our_blueprint():  # noqa: ANN201
-    registry = testing_registry()
+    registry = scripted_registry()
     pattern_port = (PortSpec("pattern", str),)
     registry.add(NodeType("CyclingAction", Category.ACTION, pattern_port, factory=CyclingAction))
     registry.add(

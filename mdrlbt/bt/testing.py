@@ -2,7 +2,7 @@
 given sequence of statuses and records every tick and halt.
 
     doc = document(node("Sequence", node("Scripted", name="a", statuses="R,S"), ...))
-    tree = compile_tree(doc, testing_registry()).instantiate(context=Recorder())
+    tree = compile_tree(doc, scripted_registry()).instantiate(context=Recorder())
 
 Positions are those of an XML file written one node per line: node ``k`` (pre-order,
 counting from 1 over all trees) is on line ``k + 1``, column 1; its attributes follow
@@ -65,7 +65,7 @@ SCRIPTED = NodeType(
 )
 
 
-def testing_registry() -> Registry:
+def scripted_registry() -> Registry:
     registry = default_registry().copy()
     registry.add(SCRIPTED, replace=True)
     return registry
@@ -120,3 +120,31 @@ def document(
                     line += 1
         doc.brains[name] = brain
     return doc
+
+
+def run_ticks(
+    doc: TreeDocument,
+    ticks: int,
+    clock_steps: list[float] | None = None,
+    blackboard: dict[str, Any] | None = None,
+) -> tuple[list[tuple[str, list[str]]], str]:
+    """Tick a test tree ``ticks`` times; per tick the root status name and the events of
+    that tick. ``clock_steps[i]`` seconds are added to a manual clock before tick ``i``.
+    Returns the log and the tree drawn after the last tick."""
+    from mdrlbt.bt.blackboard import Blackboard
+    from mdrlbt.bt.tree import ManualClock
+    from mdrlbt.compiler import compile_tree
+
+    clock = ManualClock()
+    board = Blackboard()
+    for key, value in (blackboard or {}).items():
+        board[key] = value
+    recorder = Recorder()
+    tree = compile_tree(doc, scripted_registry()).instantiate(board, recorder, clock)
+    log: list[tuple[str, list[str]]] = []
+    for index in range(ticks):
+        if clock_steps is not None:
+            clock.advance(clock_steps[index])
+        status = tree.tick_once()
+        log.append((status.name, recorder.take()))
+    return log, tree.render()
