@@ -1,0 +1,107 @@
+"""``Learn``: a learning action node (Definition 2, Algorithm 2 of the MDRL-BT paper).
+
+The node is an option ``<I = S, mu, beta>``: its episode starts on the first tick, and on each
+tick while its goal neither holds nor has become impossible it asks its brain for an action
+(the copy's control for this step) and returns RUNNING. It ends with
+
+- SUCCESS when the goal holds (terminal transition, ``success_reward`` added),
+- FAILURE when the goal became impossible (terminal, ``failure_reward`` added),
+- FAILURE after ``max_steps`` decisions (truncated: the learner bootstraps, a time limit is
+  not a property of the state),
+- a halt by its parent (a reactive parent or a Timeout preempting it): truncated too.
+
+Per-step rewards (``step_penalty``, ``wall_penalty`` per new wall contact,
+``violation_penalty`` per broken rule; rewards, so costs are negative) are added by the brain
+after every physics step (``Brain.after_world_step``). ``goal``/``target`` name a scenario
+predicate and its object (``reach`` ``victim``); the world resolves them to a ``Goal``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from mdrlbt.bt.node import ActionNode
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
+from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
+from mdrlbt.learning.runtime import CopyLearning, Goal
+
+
+@dataclass(frozen=True, slots=True)
+class LearnSettings:
+    """A ``Learn`` node's constants, read from its ports once."""
+
+    brain: str
+    goal: str = ""
+    target: str = ""
+    max_steps: int = 0
+    """Decisions before the option gives up (0: no limit of its own)."""
+    success_reward: float = 1.0
+    failure_reward: float = -1.0
+    step_penalty: float = 0.0
+    wall_penalty: float = 0.0
+    violation_penalty: float = 0.0
+
+    @classmethod
+    def from_ports(cls, node: ActionNode) -> LearnSettings:
+        values: dict[str, Any] = {}
+        for name in cls.__dataclass_fields__:
+            handle = node.ports.get(name)
+            if handle is not None:
+                values[name] = handle.get()
+        return cls(**values)
+
+
+class Learn(ActionNode):
+    __slots__ = ("settings", "brain_ref", "slot", "goal_ref", "decisions")
+    learns_actions = True
+
+    def setup(self) -> None:
+        self.settings = LearnSettings.from_ports(self)
+        self.brain_ref: Brain | None = None
+        self.goal_ref: Goal | None = None
+        self.slot = -1
+        self.decisions = 0
+
+    def attach(self, learning: CopyLearning) -> None:
+        settings = self.settings
+        brain = learning.runtime.brain(settings.brain, self)
+        if brain.kind is not BrainKind.ACTION:
+            raise ValueError(
+                f"{self.label}: brain {settings.brain!r} has no actions (it drives learning "
+                "composite nodes); give a Learn node a brain with 'actions:'"
+            )
+        rewards = StepRewards(
+            settings.step_penalty, settings.wall_penalty, settings.violation_penalty
+        )
+        observer = learning.runtime.observer(brain, self)
+        self.brain_ref = brain
+        self.slot = brain.add_slot(learning.index, observer, rewards)
+        self.goal_ref = learning.runtime.goal(settings.goal, settings.target, learning.index)
+
+    def tick(self) -> Status:
+        brain, goal, slot = self.brain_ref, self.goal_ref, self.slot
+        if brain is None or goal is None:
+            raise RuntimeError(f"{self.label} was ticked before its tree was attached")
+        if self.status is IDLE:
+            self.decisions = 0
+            goal.start()
+        if goal.reached():
+            brain.end(slot, terminated=True, bonus=self.settings.success_reward)
+            return SUCCESS
+        if goal.impossible():
+            brain.end(slot, terminated=True, bonus=self.settings.failure_reward)
+            return FAILURE
+        if brain.requested_tick[slot] != brain.tick_id:
+            limit = self.settings.max_steps
+            if limit and self.decisions >= limit:
+                brain.end(slot, terminated=False)
+                return FAILURE
+            self.decisions += 1
+        brain.request(slot)
+        return RUNNING
+
+    def halt(self) -> None:
+        if self.status is RUNNING and self.brain_ref is not None:
+            self.brain_ref.end(self.slot, terminated=False)
+        self.status = IDLE

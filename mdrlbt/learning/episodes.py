@@ -1,0 +1,134 @@
+"""Episodes of every copy: tick the trees, step the world, route rewards, restart finished ones.
+
+One ``EpisodeRunner.step`` is one control step of all copies (DESIGN.md, "Execution with
+learning nodes"): the trees are ticked and every decision answered (``ControlLoop``), the
+chosen actions become the copies' controls, the world steps, and the per-step rewards
+(costs, new wall contacts, new broken rules) go to the learning nodes that acted. A copy's
+episode ends when its tree's root returns SUCCESS or FAILURE (score and time are taken at
+that tick) or at the time limit; the tree is halted (running learning nodes end truncated)
+and the copy is reset in place, so its tree starts again on the next step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from mdrlbt.bt.tree import Tree
+from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.control_loop import ControlLoop, finished
+
+
+class ScenarioWorld(Protocol):
+    """What the episode runner needs of a world of ``n_envs`` copies (arrays over copies)."""
+
+    n_envs: int
+
+    def set_actions(self, actions: np.ndarray) -> None: ...
+
+    def step(self) -> None: ...
+
+    def reset(self, copies: np.ndarray) -> None: ...
+
+    def mark_finished(self, mask: np.ndarray) -> None: ...
+
+    def times(self) -> np.ndarray:
+        """Simulated seconds of each copy's episode."""
+        ...
+
+    def scores(self) -> np.ndarray: ...
+
+    def wall_contacts(self) -> np.ndarray:
+        """Wall contacts of each copy's episode so far (a count that only grows)."""
+        ...
+
+    def rule_breaks(self) -> np.ndarray:
+        """Broken rules of each copy's episode so far (a count that only grows)."""
+        ...
+
+    def timed_out(self) -> np.ndarray: ...
+
+
+@dataclass(frozen=True, slots=True)
+class EpisodeResults:
+    """Episodes that ended in one control step (one entry per copy)."""
+
+    copies: np.ndarray
+    scores: np.ndarray
+    times: np.ndarray
+    succeeded: np.ndarray
+
+
+class EpisodeRunner:
+    def __init__(
+        self,
+        world: ScenarioWorld,
+        trees: Sequence[Tree],
+        brains: Sequence[Brain],
+        ledger: np.ndarray,
+        action_out: np.ndarray,
+        max_episode_steps: int,
+        on_world_change: list[int] | None = None,
+    ) -> None:
+        self.world = world
+        self.trees = list(trees)
+        self.brains = list(brains)
+        self.loop = ControlLoop(trees, brains)
+        self.ledger = ledger
+        self.action_out = action_out
+        self.max_episode_steps = max_episode_steps
+        self.world_version = on_world_change if on_world_change is not None else [0]
+        self.copies = np.arange(world.n_envs)
+        self.episode_steps = np.zeros(world.n_envs, dtype=np.int64)
+        self._walls = world.wall_contacts().astype(np.float64)
+        self._rules = world.rule_breaks().astype(np.float64)
+        self.total_steps = 0
+
+    def step(self) -> EpisodeResults | None:
+        """One control step of every copy; returns the episodes that ended in it, if any."""
+        world = self.world
+        statuses = self.loop.tick(self.copies)
+        tree_done = finished(statuses)
+        if tree_done.any():
+            world.mark_finished(tree_done)
+            done_scores = world.scores()[tree_done]
+            done_times = world.times()[tree_done]
+        world.set_actions(self.action_out)
+        world.step()
+        self.world_version[0] += 1
+        walls = world.wall_contacts().astype(np.float64)
+        rules = world.rule_breaks().astype(np.float64)
+        wall_onsets, rule_onsets = walls - self._walls, rules - self._rules
+        self._walls, self._rules = walls, rules
+        for brain in self.brains:
+            brain.after_world_step(wall_onsets, rule_onsets)
+        self.episode_steps += 1
+        self.total_steps += world.n_envs
+        out_of_time = world.timed_out() | (self.episode_steps >= self.max_episode_steps)
+        ended = tree_done | out_of_time
+        if not ended.any():
+            return None
+        scores = world.scores().copy()
+        times = world.times().copy()
+        if tree_done.any():
+            scores[tree_done] = done_scores
+            times[tree_done] = done_times
+        copies = np.flatnonzero(ended)
+        succeeded = statuses[copies] == 2  # Status.SUCCESS
+        self._restart(copies)
+        return EpisodeResults(copies, scores[copies], times[copies], succeeded & tree_done[copies])
+
+    def _restart(self, copies: np.ndarray) -> None:
+        for copy in copies.tolist():
+            self.trees[copy].halt()
+        for brain in self.brains:
+            brain.flush()
+        self.world.reset(copies)
+        self.world_version[0] += 1
+        self.ledger[copies] = 0.0
+        self.episode_steps[copies] = 0
+        self._walls[copies] = self.world.wall_contacts()[copies]
+        self._rules[copies] = self.world.rule_breaks()[copies]

@@ -1,0 +1,110 @@
+"""What learning nodes of one tree instance are attached to: brains, goals, a copy's ledger.
+
+The trainer builds one ``LearningRuntime`` for all copies and gives each copy's tree a
+context carrying a ``CopyLearning`` (as ``context.learning``). Learning nodes look their brain
+and goal up once, when ``attach`` binds the tree, never while ticking.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+
+from mdrlbt.learning.observers import Observer
+
+if TYPE_CHECKING:
+    from mdrlbt.bt.node import TreeNode
+    from mdrlbt.bt.tree import Tree
+    from mdrlbt.learning.brain import Brain
+
+
+class Goal(Protocol):
+    """A learning action node's goal in one copy: ``start`` when its option begins (e.g. aim
+    the copy's ``target`` observation at the goal object), then checked on every tick."""
+
+    def start(self) -> None: ...
+
+    def reached(self) -> bool: ...
+
+    def impossible(self) -> bool: ...
+
+
+GoalFactory = Callable[[str, str, int], Goal]
+"""Resolves a goal predicate and its object (``reach``, ``victim``) for a copy; raises
+``ValueError`` naming the valid choices when they name none."""
+ObserverFactory = Callable[["Brain", "TreeNode"], Observer]
+
+
+@dataclass
+class LearningRuntime:
+    """Brains by name and the world-side hooks learning nodes need, for every copy."""
+
+    brains: dict[str, Brain]
+    time: np.ndarray
+    """Simulated seconds of each copy's episode (the world keeps it up to date)."""
+    ledger: np.ndarray
+    """Reward earned by the learning action nodes of each copy since its episode began."""
+    goal: GoalFactory
+    observer: ObserverFactory
+
+    def copy(self, index: int) -> CopyLearning:
+        return CopyLearning(self, index)
+
+    def brain(self, name: str, node: TreeNode) -> Brain:
+        found = self.brains.get(name)
+        if found is None:
+            valid = ", ".join(sorted(self.brains)) or "none declared"
+            raise ValueError(f"{node.label}: unknown brain {name!r} (brains: {valid})")
+        return found
+
+
+@dataclass(frozen=True, slots=True)
+class CopyLearning:
+    runtime: LearningRuntime
+    index: int
+
+
+class AttachedNode(Protocol):
+    def attach(self, learning: CopyLearning) -> None: ...
+
+
+def learning_of(tree: Tree) -> CopyLearning:
+    learning: Any = getattr(tree.context, "learning", None)
+    if not isinstance(learning, CopyLearning):
+        raise TypeError(
+            "the tree's context carries no learning runtime (context.learning); build "
+            "trees for training through mdrlbt.training"
+        )
+    return learning
+
+
+def learning_nodes(tree: Tree) -> Iterator[AttachedNode]:
+    for node in tree.nodes:
+        if hasattr(node, "attach"):
+            yield node  # type: ignore[misc]
+
+
+def attach_tree(tree: Tree) -> int:
+    """Bind every learning node of ``tree`` to its brain (registering its slot); returns how
+    many learning nodes the tree has."""
+    learning = learning_of(tree)
+    count = 0
+    for node in learning_nodes(tree):
+        node.attach(learning)
+        count += 1
+    return count
+
+
+def subtree_learns(node: TreeNode) -> bool:
+    """Whether ``node`` or a node below it is a learning action node (equation 11 rewards
+    such a child with its learned reward instead of a goal term)."""
+    stack = [node]
+    while stack:
+        current = stack.pop()
+        if getattr(current, "learns_actions", False):
+            return True
+        stack.extend(current.children)
+    return False

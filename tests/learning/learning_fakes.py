@@ -1,0 +1,282 @@
+"""Small worlds and hand-built trees for the learning tests (no MuJoCo, no compiler)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mdrlbt.bt.blackboard import Blackboard
+from mdrlbt.bt.node import ActionNode, TreeNode
+from mdrlbt.bt.ports import Constant
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
+from mdrlbt.bt.tree import Tree
+from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.learners import learner_factory
+from mdrlbt.learning.observers import ArrayObserver, Observer
+from mdrlbt.learning.runtime import CopyLearning
+from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
+from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.transitions import ActionSpace
+
+
+@dataclass
+class Spec:
+    """A node to build: its class, port values and children."""
+
+    cls: type[TreeNode]
+    ports: dict[str, Any] = field(default_factory=dict)
+    children: list[Spec] = field(default_factory=list)
+    name: str = ""
+
+
+@dataclass
+class Context:
+    learning: CopyLearning
+    world: Any
+    copy: int
+
+
+def build_tree(spec: Spec, context: Context, clock: Callable[[], float]) -> Tree:
+    tree = Tree(Blackboard(), context=context, clock=clock)
+
+    def make(node_spec: Spec) -> TreeNode:
+        children = [make(child) for child in node_spec.children]
+        ports = {k: Constant(v) for k, v in node_spec.ports.items()}
+        kind = node_spec.cls.__name__
+        node = node_spec.cls(node_spec.name or kind, kind, tree, tree.blackboard, ports, children)
+        tree.nodes.append(node)
+        return node
+
+    tree.root = make(spec)
+    return tree
+
+
+class FakeWorldBase:
+    """Counters every fake world shares: time, walls, rules, finished flags."""
+
+    dt = 1.0
+
+    def __init__(self, n_envs: int, time_limit: float) -> None:
+        self.n_envs = n_envs
+        self.time_limit = time_limit
+        self.time = np.zeros(n_envs)
+        self.finished = np.zeros(n_envs, dtype=bool)
+        self.walls = np.zeros(n_envs, dtype=np.int64)
+        self.rules = np.zeros(n_envs, dtype=np.int64)
+        self.resets = 0
+
+    def mark_finished(self, mask: np.ndarray) -> None:
+        self.finished |= mask
+
+    def times(self) -> np.ndarray:
+        return self.time
+
+    def wall_contacts(self) -> np.ndarray:
+        return self.walls
+
+    def rule_breaks(self) -> np.ndarray:
+        return self.rules
+
+    def timed_out(self) -> np.ndarray:
+        return self.time >= self.time_limit
+
+    def advance_clock(self) -> None:
+        self.time += self.dt * ~self.finished
+
+    def reset(self, copies: np.ndarray) -> None:
+        self.time[copies] = 0.0
+        self.finished[copies] = False
+        self.walls[copies] = 0
+        self.rules[copies] = 0
+        self.resets += len(copies)
+
+
+class LineWorld(FakeWorldBase):
+    """Jobs at fixed points of a line; the agent walks one unit per step toward its goal.
+
+    The order of the jobs decides the total walking time, so an option node over the jobs
+    has a cheapest order to learn. Observation of the option brain: the agent's position
+    as a one-hot over the job points and the start.
+    """
+
+    def __init__(self, n_envs: int, job_positions: list[int], time_limit: float = 100.0):
+        super().__init__(n_envs, time_limit)
+        self.job_positions = job_positions
+        self.points = sorted({0, *job_positions})
+        self.position = np.zeros(n_envs, dtype=np.int64)
+        self.goal = np.zeros(n_envs, dtype=np.int64)
+        self.obs = np.zeros((n_envs, len(self.points)), dtype=np.float32)
+        self.visits = np.zeros((n_envs, len(job_positions)), dtype=np.int64)
+        self.completed_orders: list[tuple[int, ...]] = []
+        self.order = [[] for _ in range(n_envs)]
+        self._refresh()
+
+    def _refresh(self) -> None:
+        self.obs[:] = 0.0
+        index = np.searchsorted(self.points, self.position)
+        self.obs[np.arange(self.n_envs), index] = 1.0
+
+    def set_actions(self, actions: np.ndarray) -> None:
+        return
+
+    def step(self) -> None:
+        self.position += np.sign(self.goal - self.position) * ~self.finished
+        self.advance_clock()
+        self._refresh()
+
+    def reset(self, copies: np.ndarray) -> None:
+        super().reset(copies)
+        self.position[copies] = 0
+        self.goal[copies] = 0
+        for copy in copies.tolist():
+            self.completed_orders.append(tuple(self.order[copy]))
+            self.order[copy] = []
+        self._refresh()
+
+    def scores(self) -> np.ndarray:
+        return -self.time
+
+
+class WalkTo(ActionNode):
+    """Walks the line agent to job ``job``: RUNNING until there, then SUCCESS."""
+
+    __slots__ = ("job",)
+
+    def setup(self) -> None:
+        self.job = int(self.ports["job"].get())
+
+    def tick(self) -> Status:
+        context: Context = self.tree.context
+        world: LineWorld = context.world
+        target = world.job_positions[self.job]
+        if self.status is IDLE:
+            world.goal[context.copy] = target
+            world.order[context.copy].append(self.job)
+            world.visits[context.copy, self.job] += 1
+        if world.position[context.copy] == target:
+            return SUCCESS
+        return RUNNING
+
+
+class Fail(ActionNode):
+    __slots__ = ()
+
+    def tick(self) -> Status:
+        return FAILURE
+
+
+class PointWorld(FakeWorldBase):
+    """A point in the square [-1, 1]^2 moved by four discrete actions (+x, -x, +y, -y) of
+    ``speed`` per step; walls clamp it (a clamp is a wall contact). Observation: the
+    offset to the target, and the position."""
+
+    MOVES = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+
+    def __init__(self, n_envs: int, seed: int, speed: float = 0.2, time_limit: float = 40.0):
+        super().__init__(n_envs, time_limit)
+        self.rng = np.random.default_rng(seed)
+        self.speed = speed
+        self.xy = np.zeros((n_envs, 2))
+        self.target = np.zeros((n_envs, 2))
+        self.reached = np.zeros(n_envs, dtype=bool)
+        self.actions = np.zeros(n_envs, dtype=np.int64)
+        self.obs = np.zeros((n_envs, 4), dtype=np.float32)
+        self.reset(np.arange(n_envs))
+
+    def _refresh(self) -> None:
+        self.obs[:, :2] = self.target - self.xy
+        self.obs[:, 2:] = self.xy
+        self.reached = np.hypot(*(self.target - self.xy).T) < self.speed * 0.75
+
+    def set_actions(self, actions: np.ndarray) -> None:
+        self.actions = np.asarray(actions, dtype=np.int64)
+
+    def step(self) -> None:
+        moved = self.xy + self.MOVES[self.actions] * self.speed * ~self.finished[:, None]
+        clamped = np.clip(moved, -1.0, 1.0)
+        self.walls += np.any(clamped != moved, axis=1)
+        self.xy = clamped
+        self.advance_clock()
+        self._refresh()
+
+    def reset(self, copies: np.ndarray) -> None:
+        super().reset(copies)
+        grid = np.linspace(-1.0, 1.0, 11)
+        self.xy[copies] = self.rng.choice(grid, size=(len(copies), 2))
+        self.target[copies] = self.rng.choice(grid, size=(len(copies), 2))
+        self._refresh()
+
+    def scores(self) -> np.ndarray:
+        return np.where(self.reached, 100.0, 0.0) - self.walls
+
+
+class PointGoal:
+    def __init__(self, world: PointWorld, copy: int) -> None:
+        self.world, self.copy = world, copy
+
+    def start(self) -> None:
+        return
+
+    def reached(self) -> bool:
+        return bool(self.world.reached[self.copy])
+
+    def impossible(self) -> bool:
+        return False
+
+
+def settings(algorithm: str = "ppo", **hyper: Any) -> BrainSettings:
+    extra = {k: hyper.pop(k) for k in ("frozen", "init_from") if k in hyper}
+    network = hyper.pop("network_settings", {"hidden_units": 32, "num_layers": 2})
+    gamma = hyper.pop("gamma", 0.99)
+    return BrainSettings.model_validate(
+        {
+            "algorithm": algorithm,
+            "hyperparameters": hyper,
+            "network_settings": network,
+            "reward_signals": {"extrinsic": {"gamma": gamma}},
+            **extra,
+        }
+    )
+
+
+def session(
+    world: Any,
+    tree: Spec,
+    brains: dict[str, tuple[BrainSettings, BrainKind, ActionSpace]],
+    observers: dict[str, Observer],
+    goal: Callable[[str, str, int], Any] | None = None,
+    seed: int = 0,
+    max_episode_steps: int = 1000,
+) -> Session:
+    specs = [
+        BrainSpec(name, brain_settings, kind, space, observers[name].size)
+        for name, (brain_settings, kind, space) in brains.items()
+    ]
+
+    def no_goal(predicate: str, target: str, copy: int) -> Any:
+        raise ValueError(f"no goal {predicate!r} {target!r}")
+
+    runtime = make_runtime(
+        specs,
+        world.n_envs,
+        world.times(),
+        goal or no_goal,
+        lambda brain, node: observers[brain.name],
+    )
+
+    def make_tree(copy: int) -> Tree:
+        context = Context(runtime.copy(copy), world, copy)
+        return build_tree(tree, context, lambda: float(world.time[copy]))
+
+    def learners(brain: Brain):  # noqa: ANN202
+        return learner_factory(brain.settings, seed)
+
+    action_out = np.zeros(world.n_envs, dtype=np.int64)
+    return build_session(world, runtime, make_tree, learners, action_out, max_episode_steps)
+
+
+def line_observer(world: LineWorld) -> ArrayObserver:
+    return ArrayObserver(world.obs)
