@@ -206,8 +206,8 @@ class _Compiler:
         return run
 
     def _assignment(self, node: ast.Assignment) -> Compiled:
-        value_of = self.compile(node.value)
         index = self.slot(node.target.name)
+        value_of = self.compile(node.value)
         operator, name, enums = node.operator, node.target.name, self.enums
 
         def run(slots: Slots) -> Any:
