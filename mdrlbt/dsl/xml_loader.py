@@ -249,6 +249,7 @@ class _XmlLoader:
                 "xml.tree_twice",
             )
             return
+        self.tree_pos[tree_id] = element.pos
         if len(element.children) != 1:
             where = element.children[1].pos if element.children else element.pos
             self.error(
@@ -259,7 +260,6 @@ class _XmlLoader:
                 "xml.tree_children",
             )
             return
-        self.tree_pos[tree_id] = element.pos
         node = self.node(element.children[0])
         if node is not None:
             self.doc.trees[tree_id] = node

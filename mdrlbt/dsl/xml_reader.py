@@ -166,9 +166,10 @@ def parse_xml(source: SourceText) -> tuple[XElement | None, list[Diagnostic]]:
             )
         ]
     except DTDForbidden:
+        doctype = source.text.find("<!DOCTYPE")
         return None, [
             Diagnostic(
-                handler.here(),
+                source.pos_at(doctype) if doctype >= 0 else handler.here(),
                 "a <!DOCTYPE> is not allowed",
                 "tree files cannot declare entities or load external files; remove the DOCTYPE",
                 "xml.dtd",
