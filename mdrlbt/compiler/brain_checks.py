@@ -93,7 +93,8 @@ class _Use:
 
     def describe(self) -> str:
         if self.composite:
-            return f"{self.node.kind} (actions: its {self.children} children)"
+            noun = "child" if self.children == 1 else "children"
+            return f"{self.node.kind} (actions: its {self.children} {noun})"
         return f"{self.node.kind} (actions: the brain's 'actions')"
 
 
