@@ -132,7 +132,8 @@ CASES = [
         [
             "tree.xml:7:5: error: brain 'nav': hyperparameters.batch_size: Input should be "
             "greater than 0, got -1",
-            "tree.xml:8:5: error: brain 'nav': unknown key 'hyperparameters.tau' (valid keys: 'batch_size', 'buffer_size', 'learning_rate', 'beta', "
+            "tree.xml:8:5: error: brain 'nav': unknown key 'hyperparameters.tau' (valid keys: "
+            "'batch_size', 'buffer_size', 'learning_rate', 'beta', "
             "'epsilon', 'lambd', 'num_epoch', 'learning_rate_schedule', 'beta_schedule', "
             "'epsilon_schedule', 'max_grad_norm', 'clip_value', 'normalize_advantage')",
         ],
