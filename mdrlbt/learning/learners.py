@@ -22,6 +22,10 @@ def learner_factory(settings: BrainSettings, seed: int) -> LearnerFactory:
             from mdrlbt.rl.ppo import PPO
 
             return PPO(settings, obs_size, space, seed=brain_seed, max_batch=max_batch)
+        if space.discrete:
+            from mdrlbt.rl.sac_discrete import DiscreteSAC
+
+            return DiscreteSAC(settings, obs_size, space, seed=brain_seed)
         from mdrlbt.rl.sac import SAC
 
         return SAC(settings, obs_size, space, seed=brain_seed)

@@ -250,6 +250,7 @@ def session(
     goal: Callable[[str, str, int], Any] | None = None,
     seed: int = 0,
     max_episode_steps: int = 1000,
+    learners: Callable[[Brain], Any] | None = None,
 ) -> Session:
     specs = [
         BrainSpec(name, brain_settings, kind, space, observers[name].size)
@@ -271,12 +272,59 @@ def session(
         context = Context(runtime.copy(copy), world, copy)
         return build_tree(tree, context, lambda: float(world.time[copy]))
 
-    def learners(brain: Brain):  # noqa: ANN202
+    def plain(brain: Brain):  # noqa: ANN202
         return learner_factory(brain.settings, seed)
 
     action_out = np.zeros(world.n_envs, dtype=np.int64)
-    return build_session(world, runtime, make_tree, learners, action_out, max_episode_steps)
+    return build_session(
+        world, runtime, make_tree, learners or plain, action_out, max_episode_steps
+    )
 
 
 def line_observer(world: LineWorld) -> ArrayObserver:
     return ArrayObserver(world.obs)
+
+
+class RecordingLearner:
+    """Wraps a learner and keeps a copy of every batch handed to it."""
+
+    def __init__(self, inner: Any) -> None:
+        self.inner = inner
+        self.space = inner.space
+        self.batches: list[dict[str, np.ndarray | None]] = []
+
+    @property
+    def steps(self) -> int:
+        return self.inner.steps
+
+    def act(self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False):  # noqa: ANN201
+        return self.inner.act(obs, mask, deterministic)
+
+    def record(self, batch: Any) -> None:
+        fields = ("slots", "obs", "actions", "rewards", "steps", "terminated", "truncated")
+        copied = {name: np.array(getattr(batch, name)) for name in fields}
+        copied["next_obs"] = np.array(batch.next_obs)
+        copied["masks"] = None if batch.masks is None else np.array(batch.masks)
+        self.batches.append(copied)
+        self.inner.record(batch)
+
+    def ready(self) -> bool:
+        return self.inner.ready()
+
+    def update(self) -> dict[str, float]:
+        return self.inner.update()
+
+    def column(self, name: str) -> np.ndarray:
+        return np.concatenate([b[name] for b in self.batches])
+
+
+def recording(seed: int = 0) -> Callable[[Brain], Any]:
+    """A ``learners`` argument for ``build_session`` whose learners record their batches."""
+
+    def learners(brain: Brain):  # noqa: ANN202
+        inner = learner_factory(brain.settings, seed)
+        return lambda obs_size, space, max_batch: RecordingLearner(
+            inner(obs_size, space, max_batch)
+        )
+
+    return learners

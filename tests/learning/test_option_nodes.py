@@ -1,0 +1,124 @@
+"""Learning composite nodes on the line world: order learning, masks, SMDP steps, rewards."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+import pytest
+from learning_fakes import (
+    Fail,
+    LineWorld,
+    Spec,
+    WalkTo,
+    line_observer,
+    recording,
+    session,
+    settings,
+)
+
+from mdrlbt.bt.sequences import Sequence
+from mdrlbt.learning.brain import BrainKind
+from mdrlbt.learning.option_node import LearningFallback, LearningSequence
+from mdrlbt.rl.transitions import ActionSpace
+
+JOBS = [3, -1, 1]
+"""From 0, visiting -1, 1, 3 (jobs 1, 2, 0) walks 5 units; the worst order walks 9."""
+CHEAPEST = (1, 2, 0)
+PLANNER = settings("ppo", buffer_size=96, batch_size=32, learning_rate=3e-3, num_epoch=4)
+
+
+def planner_session(world: LineWorld, node: type, mode: str, children: list[Spec], **kw):
+    tree = Spec(node, {"brain": "planner", "time_reward": -1.0, "mode": mode}, children)
+    brains = {
+        "planner": (kw.pop("brain_settings", PLANNER), BrainKind.OPTION, ActionSpace(True, 3))
+    }
+    return session(world, tree, brains, {"planner": line_observer(world)}, **kw)
+
+
+def walks() -> list[Spec]:
+    return [Spec(WalkTo, {"job": job}) for job in range(3)]
+
+
+@pytest.mark.parametrize("mode", ["step", "order"])
+def test_option_node_learns_the_cheapest_child_order(mode: str) -> None:
+    world = LineWorld(16, JOBS)
+    run = planner_session(world, LearningSequence, mode, walks(), seed=3)
+    for _ in range(700):
+        run.runner.step()
+    print(run.trees[0])
+    late = Counter(world.completed_orders[-100:])
+    assert late.most_common(1)[0] == (CHEAPEST, pytest.approx(100, abs=10))
+
+
+@pytest.mark.parametrize("mode", ["step", "order"])
+def test_masking_never_reruns_a_finished_child(mode: str) -> None:
+    world = LineWorld(8, JOBS)
+    run = planner_session(world, LearningSequence, mode, walks(), seed=1)
+    for _ in range(150):
+        run.runner.step()
+    assert len(world.completed_orders) >= 40
+    assert all(sorted(order) == [0, 1, 2] for order in world.completed_orders)
+
+
+def test_fallback_tries_each_failing_child_once_then_fails() -> None:
+    world = LineWorld(4, JOBS)
+    children = [Spec(Fail), Spec(Fail), Spec(Fail)]
+    run = planner_session(world, LearningFallback, "step", children, learners=recording())
+    results = run.runner.step()
+    assert results is not None
+    assert results.succeeded.tolist() == [False] * 4
+    learner = run.brains["planner"].learner
+    actions = learner.column("actions").reshape(-1)
+    slots = learner.column("slots")
+    for slot in range(4):
+        assert sorted(actions[slots == slot].tolist()) == [0, 1, 2]
+
+
+def test_option_transition_spans_the_childs_control_steps() -> None:
+    world = LineWorld(1, JOBS)
+    run = planner_session(world, LearningSequence, "step", walks(), learners=recording())
+    while world.resets == 0:
+        run.runner.step()
+    learner = run.brains["planner"].learner
+    order = world.completed_orders[0]
+    position, expected = 0, []
+    for job in order:
+        expected.append(abs(JOBS[job] - position))
+        position = JOBS[job]
+    steps = learner.column("steps")
+    assert learner.column("actions").tolist() == list(order)
+    assert steps.tolist() == expected
+    gamma = PLANNER.reward_signals.extrinsic.gamma
+    assert np.power(gamma, steps.astype(np.float64)).tolist() == [gamma**k for k in expected]
+    # equation (11) for normal children: time_reward * seconds + success value
+    assert learner.column("rewards").tolist() == [1.0 - k for k in expected]
+    assert learner.column("terminated").tolist() == [False, False, True]
+
+
+def test_choice_costs_no_control_step() -> None:
+    world = LineWorld(1, [1, 2, 3])
+    run = planner_session(world, LearningSequence, "step", walks())
+    while world.resets == 0:
+        run.runner.step()
+    # one unit walked per step, three decisions that add no step, and the final tick that
+    # sees the last arrival
+    order = world.completed_orders[0]
+    position, walked = 0, 0
+    for job in order:
+        walked += abs([1, 2, 3][job] - position)
+        position = [1, 2, 3][job]
+    assert run.runner.total_steps == walked + 1
+
+
+def test_nested_options_decide_in_one_step() -> None:
+    world = LineWorld(2, [1, 2, 3])
+    inner = Spec(LearningSequence, {"brain": "inner", "mode": "step"}, walks())
+    outer = Spec(Sequence, {}, [inner])
+    brains = {
+        "inner": (PLANNER, BrainKind.OPTION, ActionSpace(True, 3)),
+    }
+    run = session(world, outer, brains, {"inner": line_observer(world)})
+    run.runner.step()
+    assert world.goal.tolist() != [0, 0]
+    assert run.runner.loop.rounds_used == 1
