@@ -1,0 +1,139 @@
+"""Networks shared by PPO, SAC and the reward signals: MLPs, policy heads and twin critics.
+
+Defaults follow the notes on these CPUs: ReLU hidden layers (about half the cost of tanh at
+large batches) and the twin critics of SAC evaluated as one batched matmul (``torch.baddbmm``)
+instead of two separate networks.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+
+from mdrlbt.rl.config import NetworkSettings
+
+_ACTIVATIONS: dict[str, type[nn.Module]] = {"relu": nn.ReLU, "tanh": nn.Tanh}
+
+
+def mlp(
+    in_size: int, out_size: int, settings: NetworkSettings, out_gain: float = 1.0
+) -> nn.Sequential:
+    """``num_layers`` hidden layers of ``hidden_units``, orthogonal init (as CleanRL/SB3)."""
+    layers: list[nn.Module] = []
+    size = in_size
+    for _ in range(settings.num_layers):
+        layers += [_orthogonal(nn.Linear(size, settings.hidden_units), math.sqrt(2.0))]
+        layers += [_ACTIVATIONS[settings.activation]()]
+        size = settings.hidden_units
+    layers.append(_orthogonal(nn.Linear(size, out_size), out_gain))
+    return nn.Sequential(*layers)
+
+
+def _orthogonal(layer: nn.Linear, gain: float) -> nn.Linear:
+    nn.init.orthogonal_(layer.weight, gain)
+    nn.init.zeros_(layer.bias)
+    return layer
+
+
+class SquashedGaussianActor(nn.Module):
+    """SAC's actor: mean and state-dependent log-std of a Gaussian squashed by tanh."""
+
+    def __init__(self, obs_size: int, action_size: int, settings: NetworkSettings) -> None:
+        super().__init__()
+        self.action_size = action_size
+        self.body = mlp(obs_size, 2 * action_size, settings)
+
+    def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        out = self.body(obs)
+        return out[..., : self.action_size], out[..., self.action_size :]
+
+
+class EnsembleLinear(nn.Module):
+    """``members`` independent linear layers applied as one batched matmul."""
+
+    def __init__(self, members: int, in_size: int, out_size: int, gains: tuple[float, ...]) -> None:
+        super().__init__()
+        weight = torch.empty(members, in_size, out_size)
+        for member in range(members):
+            nn.init.orthogonal_(weight[member].T, gains[member % len(gains)])
+        self.weight = nn.Parameter(weight)
+        self.bias = nn.Parameter(torch.zeros(members, 1, out_size))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.baddbmm(self.bias, x, self.weight)
+
+
+class EnsembleMLP(nn.Module):
+    """``members`` MLPs of one shape, evaluated together: ``[B, in]`` -> ``[members, B, out]``.
+
+    Twin critics and PPO's separate policy and value networks are two members each; one
+    batched matmul per layer costs about 0.6x of two separate small networks here.
+    """
+
+    def __init__(
+        self,
+        members: int,
+        in_size: int,
+        out_size: int,
+        settings: NetworkSettings,
+        out_gains: tuple[float, ...] | None = None,
+    ) -> None:
+        super().__init__()
+        self.members = members
+        layers: list[nn.Module] = []
+        size = in_size
+        for _ in range(settings.num_layers):
+            layers += [EnsembleLinear(members, size, settings.hidden_units, (math.sqrt(2.0),))]
+            layers += [_ACTIVATIONS[settings.activation]()]
+            size = settings.hidden_units
+        layers.append(EnsembleLinear(members, size, out_size, out_gains or (1.0,)))
+        self.layers = nn.Sequential(*layers)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.layers(x.unsqueeze(0).expand(self.members, -1, -1))
+
+
+class TwinCritic(EnsembleMLP):
+    """Two Q networks (Fujimoto 2018's clipped double Q): ``[B, in]`` -> ``[2, B, out]``.
+
+    For continuous SAC ``in`` is obs+action and ``out`` is 1; for discrete SAC ``in`` is obs and
+    ``out`` is the number of actions.
+    """
+
+    def __init__(self, in_size: int, out_size: int, settings: NetworkSettings) -> None:
+        super().__init__(2, in_size, out_size, settings)
+
+
+class ActorCritic(EnsembleMLP):
+    """PPO's policy (member 0) and value (member 1) networks, not sharing weights.
+
+    The policy outputs logits (discrete) or a Gaussian mean with a state-independent log-std;
+    the value network outputs one value per reward signal. Outputs are padded to one width.
+    """
+
+    def __init__(
+        self,
+        obs_size: int,
+        action_size: int,
+        discrete: bool,
+        value_heads: int,
+        settings: NetworkSettings,
+    ) -> None:
+        super().__init__(
+            2, obs_size, max(action_size, value_heads), settings, out_gains=(0.01, 1.0)
+        )
+        self.action_size = action_size
+        self.value_heads = value_heads
+        self.log_std = nn.Parameter(torch.zeros(action_size), requires_grad=not discrete)
+
+    def split(self, out: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return out[0, :, : self.action_size], out[1, :, : self.value_heads]
+
+
+def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    """``target <- (1 - tau) target + tau source`` over all parameters at once."""
+    with torch.no_grad():
+        target_params = list(target.parameters())
+        torch._foreach_lerp_(target_params, list(source.parameters()), tau)

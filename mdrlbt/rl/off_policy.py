@@ -1,0 +1,149 @@
+"""What continuous and discrete SAC share: replay, readiness, temperature, reward signals.
+
+ML-Agents' cadence: ``buffer_init_steps`` transitions are gathered before the first update,
+then one gradient step per ``steps_per_update`` recorded transitions (``update`` runs all that
+are due at once). The temperature α = exp(log α) starts at ``init_entcoef`` and is learned
+(Haarnoja et al. 2018b, eq. 18).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from torch import nn
+
+from mdrlbt.rl.buffers import ReplayBuffer
+from mdrlbt.rl.config import BrainSettings, SACHyperparameters
+from mdrlbt.rl.errors import TrainingDiverged
+from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
+from mdrlbt.rl.reward_signals import Curiosity, RandomNetworkDistillation, RewardSignal
+from mdrlbt.rl.transitions import ActionSpace, Transitions
+
+
+class SampledBatch:
+    """Tensors of one replay minibatch (observations already normalized)."""
+
+    def __init__(self, learner: OffPolicyLearner, index: np.ndarray) -> None:
+        buf = learner.buffer
+        normalize = learner.normalizer.normalize
+        self.obs = torch.from_numpy(normalize(buf.obs[index]))
+        self.next_obs = torch.from_numpy(normalize(buf.next_obs[index]))
+        self.actions = torch.from_numpy(buf.actions[index])
+        self.rewards = torch.from_numpy(buf.rewards[index])
+        self.discounts = torch.from_numpy(
+            np.power(learner.gamma, buf.steps[index]).astype(np.float32)
+        )
+        self.not_terminated = torch.from_numpy((~buf.terminated[index]).astype(np.float32))
+        self.masks = None if buf.masks is None else torch.from_numpy(buf.masks[index])
+        self.next_masks = (
+            None if buf.next_masks is None else torch.from_numpy(buf.next_masks[index])
+        )
+
+
+class OffPolicyLearner:
+    """Base of ``SAC`` and ``DiscreteSAC``; subclasses define ``act`` and ``gradient_step``."""
+
+    def __init__(self, settings: BrainSettings, obs_size: int, space: ActionSpace, seed: int):
+        self.settings = settings
+        self.hp: SACHyperparameters = settings.sac()
+        self.obs_size = obs_size
+        self.space = space
+        self.gamma = settings.reward_signals.extrinsic.gamma
+        self.extrinsic_strength = settings.reward_signals.extrinsic.strength
+        torch.manual_seed(seed)
+        self.generator = torch.Generator().manual_seed(seed)
+        net = settings.network_settings
+        self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
+        self.buffer = ReplayBuffer(self.hp.buffer_size, obs_size, space)
+        self.log_alpha = nn.Parameter(torch.tensor(math.log(self.hp.init_entcoef)))
+        self.signals: dict[str, RewardSignal] = {}
+        signals = settings.reward_signals
+        if signals.curiosity is not None:
+            self.signals["curiosity"] = Curiosity(obs_size, space, signals.curiosity, seed + 1)
+        if signals.rnd is not None:
+            self.signals["rnd"] = RandomNetworkDistillation(obs_size, space, signals.rnd, seed + 2)
+        self.frozen = settings.frozen
+        self.steps = 0
+        self.updates = 0
+        self.steps_since_update = 0.0
+        torch.manual_seed(seed)
+
+    def record(self, batch: Transitions) -> None:
+        if self.frozen:
+            return
+        self.buffer.add(batch)
+        self.normalizer.update(batch.obs)
+        self.steps += len(batch)
+        if self.buffer.size >= self.hp.buffer_init_steps:
+            self.steps_since_update += len(batch)
+
+    def ready(self) -> bool:
+        return (
+            not self.frozen
+            and self.buffer.size >= max(self.hp.batch_size, self.hp.buffer_init_steps)
+            and self.steps_since_update >= self.hp.steps_per_update
+        )
+
+    def update(self) -> dict[str, float]:
+        """All gradient steps due since the last call; raises ``TrainingDiverged`` on NaN/inf."""
+        due = int(self.steps_since_update // self.hp.steps_per_update)
+        self.steps_since_update -= due * self.hp.steps_per_update
+        totals: dict[str, float] = {}
+        for _ in range(due):
+            self.updates += 1
+            index = torch.randint(
+                0, self.buffer.size, (self.hp.batch_size,), generator=self.generator
+            ).numpy()
+            batch = SampledBatch(self, index)
+            batch.rewards = self._combined_rewards(batch)
+            for name, value in self.gradient_step(batch).items():
+                totals[name] = totals.get(name, 0.0) + value
+        return {name: value / max(due, 1) for name, value in totals.items()}
+
+    def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
+        raise NotImplementedError
+
+    @property
+    def alpha(self) -> torch.Tensor:
+        return self.log_alpha.detach().exp()
+
+    def _combined_rewards(self, batch: SampledBatch) -> torch.Tensor:
+        rewards = self.extrinsic_strength * batch.rewards
+        for name, signal in self.signals.items():
+            strength = getattr(self.settings.reward_signals, name).strength
+            rewards = rewards + strength * signal.rewards(batch.obs, batch.actions, batch.next_obs)
+            loss = signal.loss(batch.obs, batch.actions, batch.next_obs)
+            self.step({name: loss}, signal.optimizer)
+        return rewards
+
+    def make_optimizer(self, actor: nn.Module, critic: nn.Module) -> torch.optim.Optimizer:
+        params = [*actor.parameters(), *critic.parameters(), self.log_alpha]
+        return torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
+
+    def step(
+        self, losses: dict[str, torch.Tensor], optimizer: torch.optim.Optimizer
+    ) -> dict[str, float]:
+        """Check every loss is finite, then one backward pass and one step on their sum.
+
+        The losses touch disjoint parameters (the actor's path through the critic has the
+        critic's parameters frozen), so the summed backward gives each its own gradient.
+        """
+        values = {}
+        for name, loss in losses.items():
+            value = loss.item()
+            if not math.isfinite(value):
+                raise TrainingDiverged(name, value, self.updates)
+            values[name] = value
+        optimizer.zero_grad(set_to_none=True)
+        sum(losses.values()).backward()
+        optimizer.step()
+        return values
+
+    def base_modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
+        parts: dict[str, nn.Module | torch.optim.Optimizer] = {}
+        for name, signal in self.signals.items():
+            parts[name] = signal
+            parts[f"{name}_optimizer"] = signal.optimizer
+        return parts

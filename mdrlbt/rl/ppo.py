@@ -1,0 +1,258 @@
+"""Proximal Policy Optimization (Schulman et al. 2017) with GAE, reward signals and masks.
+
+Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decision requests,
+``record`` stores finished transitions, ``update`` runs when the buffer holds ``buffer_size``:
+
+1. values V(s), V(s') of every stored transition under the current network, one head per
+   reward signal (extrinsic, curiosity, rnd), and the intrinsic rewards;
+2. GAE(λ) per signal with that signal's discount γ^k per transition (SMDP steps), advantages
+   summed over signals, normalized per minibatch;
+3. ``num_epoch`` passes of minibatches of the clipped surrogate
+   L = −min(ρA, clip(ρ, 1±ε)A) + ½ Σ_signals (V − R)² − β H(π), with ρ = π/π_old,
+   optional value clipping, gradient-norm clipping and ML-Agents' linear schedules;
+4. the observation normalizer absorbs the buffer (after the update, so that the log-probs
+   recorded during collection and recomputed during the update use the same normalization).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+
+from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages
+from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
+from mdrlbt.rl.errors import TrainingDiverged
+from mdrlbt.rl.networks import ActorCritic
+from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
+from mdrlbt.rl.reward_signals import Curiosity, RandomNetworkDistillation, RewardSignal
+from mdrlbt.rl.sampling import (
+    categorical_entropy,
+    categorical_log_prob,
+    gaussian_entropy,
+    gaussian_log_prob,
+    gumbel_max_sample,
+    masked_logits,
+)
+from mdrlbt.rl.schedules import BETA_FLOOR, EPSILON_FLOOR, LEARNING_RATE_FLOOR, Decayed
+from mdrlbt.rl.transitions import ActionSpace, Decision, Transitions
+
+
+class PPO:
+    """One brain trained with PPO; ``slots`` tell apart the trajectories that feed it."""
+
+    def __init__(
+        self,
+        settings: BrainSettings,
+        obs_size: int,
+        space: ActionSpace,
+        seed: int = 0,
+        max_batch: int = 1024,
+    ) -> None:
+        self.settings = settings
+        self.hp: PPOHyperparameters = settings.ppo()
+        self.obs_size = obs_size
+        self.space = space
+        torch.manual_seed(seed)
+        self.generator = torch.Generator().manual_seed(seed)
+        net = settings.network_settings
+        self.signals: dict[str, RewardSignal] = {}
+        signals = settings.reward_signals
+        if signals.curiosity is not None:
+            self.signals["curiosity"] = Curiosity(obs_size, space, signals.curiosity, seed + 1)
+        if signals.rnd is not None:
+            self.signals["rnd"] = RandomNetworkDistillation(obs_size, space, signals.rnd, seed + 2)
+        self.gammas = [signals.extrinsic.gamma] + [
+            getattr(signals, name).gamma for name in self.signals
+        ]
+        self.strengths = [signals.extrinsic.strength] + [
+            getattr(signals, name).strength for name in self.signals
+        ]
+        torch.manual_seed(seed)
+        self.network = ActorCritic(obs_size, space.size, space.discrete, len(self.gammas), net)
+        self.optimizer = torch.optim.Adam(
+            self.network.parameters(),
+            lr=self.hp.learning_rate,
+            eps=1e-5,
+            fused=True,
+        )
+        self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
+        self.buffer = RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space)
+        self.steps = 0
+        self.updates = 0
+        self.frozen = settings.frozen
+        max_steps = settings.max_steps
+        self.learning_rate = Decayed(
+            self.hp.learning_rate_schedule, self.hp.learning_rate, LEARNING_RATE_FLOOR, max_steps
+        )
+        self.beta = Decayed(self.hp.beta_schedule, self.hp.beta, BETA_FLOOR, max_steps)
+        self.epsilon = Decayed(self.hp.epsilon_schedule, self.hp.epsilon, EPSILON_FLOOR, max_steps)
+
+    # -- acting -------------------------------------------------------------------------------
+    def act(
+        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
+    ) -> Decision:
+        """Answer ``B`` requests in one forward pass; ``mask[B, A]`` True = allowed."""
+        with torch.inference_mode():
+            features = torch.from_numpy(self.normalizer.normalize(obs))
+            out, _ = self.network.split(self.network(features))
+            if self.space.discrete:
+                logits = masked_logits(out, None if mask is None else torch.from_numpy(mask))
+                log_probs_all = torch.log_softmax(logits, -1)
+                if deterministic:
+                    actions = torch.argmax(logits, -1)
+                else:
+                    actions = gumbel_max_sample(logits, self.generator)
+                log_probs = categorical_log_prob(log_probs_all, actions)
+            else:
+                log_std = self.network.log_std.expand_as(out)
+                actions = out
+                if not deterministic:
+                    noise = torch.randn(out.shape, generator=self.generator)
+                    actions = out + noise * log_std.exp()
+                log_probs = gaussian_log_prob(out, log_std, actions)
+        return Decision(actions.numpy(), log_probs.numpy())
+
+    # -- collecting ---------------------------------------------------------------------------
+    def record(self, batch: Transitions) -> None:
+        if self.frozen:
+            return
+        self.buffer.add(batch)
+        self.steps += len(batch)
+
+    def ready(self) -> bool:
+        return self.buffer.full and not self.frozen
+
+    # -- learning -----------------------------------------------------------------------------
+    def _targets(self, obs: torch.Tensor, next_obs: torch.Tensor, actions: torch.Tensor):
+        buf, size = self.buffer, self.buffer.size
+        with torch.no_grad():
+            values = self.network.split(self.network(obs))[1].double().numpy()
+            next_values = self.network.split(self.network(next_obs))[1].double().numpy()
+            rewards = [buf.rewards[:size].astype(np.float64)]
+            for signal in self.signals.values():
+                rewards.append(signal.rewards(obs, actions, next_obs).double().numpy())
+        bounds = np.asarray(buf.row_bounds)
+        advantages = np.zeros(size)
+        returns = np.empty((size, len(self.gammas)))
+        for head, (gamma, strength) in enumerate(zip(self.gammas, self.strengths, strict=True)):
+            adv, ret = generalized_advantages(
+                buf.slots[:size],
+                strength * rewards[head],
+                values[:, head],
+                next_values[:, head],
+                np.power(gamma, buf.steps[:size].astype(np.float64)),
+                buf.terminated[:size],
+                buf.truncated[:size],
+                self.hp.lambd,
+                bounds,
+            )
+            advantages += adv
+            returns[:, head] = ret
+        return (
+            torch.from_numpy(advantages.astype(np.float32)),
+            torch.from_numpy(returns.astype(np.float32)),
+            torch.from_numpy(values.astype(np.float32)),
+        )
+
+    def update(self) -> dict[str, float]:
+        """One PPO update on the whole buffer; raises ``TrainingDiverged`` on a NaN/inf loss."""
+        self.updates += 1
+        buf, size, hp = self.buffer, self.buffer.size, self.hp
+        obs = torch.from_numpy(self.normalizer.normalize(buf.obs[:size]))
+        next_obs = torch.from_numpy(self.normalizer.normalize(buf.next_obs[:size]))
+        actions = torch.from_numpy(buf.actions[:size])
+        old_log_probs = torch.from_numpy(buf.log_probs[:size])
+        masks = None if buf.masks is None else torch.from_numpy(buf.masks[:size])
+        advantages, returns, old_values = self._targets(obs, next_obs, actions)
+
+        lr, beta, epsilon = (
+            s.at(self.steps) for s in (self.learning_rate, self.beta, self.epsilon)
+        )
+        for group in self.optimizer.param_groups:
+            group["lr"] = lr
+        parameters = [p for group in self.optimizer.param_groups for p in group["params"]]
+        stats = np.zeros(4)
+        count = 0
+        for _ in range(hp.num_epoch):
+            order = torch.randperm(size, generator=self.generator)
+            for start in range(0, size, hp.batch_size):
+                index = order[start : start + hp.batch_size]
+                losses = self._losses(
+                    obs[index],
+                    actions[index],
+                    None if masks is None else masks[index],
+                    old_log_probs[index],
+                    advantages[index],
+                    returns[index],
+                    old_values[index],
+                    epsilon,
+                )
+                policy_loss, value_loss, entropy = losses
+                loss = policy_loss + 0.5 * value_loss - beta * entropy
+                for name, value in zip(("policy", "value", "entropy"), losses, strict=True):
+                    self._check_finite(name, value)
+                self.optimizer.zero_grad(set_to_none=True)
+                loss.backward()
+                nn.utils.clip_grad_norm_(parameters, hp.max_grad_norm)
+                self.optimizer.step()
+                signal_loss = self._update_signals(obs[index], actions[index], next_obs[index])
+                stats += (policy_loss.item(), value_loss.item(), entropy.item(), signal_loss)
+                count += 1
+        self.normalizer.update(buf.obs[:size])
+        buf.clear()
+        stats /= max(count, 1)
+        return {
+            "policy_loss": stats[0],
+            "value_loss": stats[1],
+            "entropy": stats[2],
+            "reward_signal_loss": stats[3],
+            "learning_rate": lr,
+        }
+
+    def _losses(self, obs, actions, masks, old_log_probs, advantages, returns, old_values, eps):
+        out, values = self.network.split(self.network(obs))
+        if self.space.discrete:
+            log_probs_all = torch.log_softmax(masked_logits(out, masks), -1)
+            log_probs = categorical_log_prob(log_probs_all, actions)
+            entropy = categorical_entropy(log_probs_all).mean()
+        else:
+            log_std = self.network.log_std.expand_as(out)
+            log_probs = gaussian_log_prob(out, log_std, actions)
+            entropy = gaussian_entropy(log_std).mean()
+        if self.hp.normalize_advantage and advantages.shape[0] > 1:
+            advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
+        ratio = torch.exp(log_probs - old_log_probs)
+        surrogate = torch.min(ratio * advantages, ratio.clamp(1.0 - eps, 1.0 + eps) * advantages)
+        value_error = (values - returns).pow(2)
+        if self.hp.clip_value:
+            clipped = old_values + (values - old_values).clamp(-eps, eps)
+            value_error = torch.max(value_error, (clipped - returns).pow(2))
+        return -surrogate.mean(), value_error.sum(-1).mean(), entropy
+
+    def _update_signals(self, obs, actions, next_obs) -> float:
+        total = 0.0
+        for name, signal in self.signals.items():
+            loss = signal.loss(obs, actions, next_obs)
+            self._check_finite(name, loss)
+            signal.optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            signal.optimizer.step()
+            total += loss.item()
+        return total
+
+    def _check_finite(self, name: str, loss: torch.Tensor) -> None:
+        value = loss.item()
+        if not np.isfinite(value):
+            raise TrainingDiverged(name, value, self.updates)
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
+        parts: dict[str, nn.Module | torch.optim.Optimizer] = {
+            "network": self.network,
+            "optimizer": self.optimizer,
+        }
+        for name, signal in self.signals.items():
+            parts[name] = signal
+            parts[f"{name}_optimizer"] = signal.optimizer
+        return parts

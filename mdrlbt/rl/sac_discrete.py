@@ -1,0 +1,88 @@
+"""Soft Actor-Critic for discrete, maskable actions (Christodoulou 2019).
+
+With a categorical policy every expectation over actions is exact (a sum weighted by π):
+- critics: y = r + γ^k (1 − term) Σ_a' π(a'|s') (min_i Q̄_i(s', a') − α log π(a'|s'));
+- actor:   L = E_s Σ_a π(a|s) (α log π(a|s) − min_i Q_i(s, a));
+- temperature: J(α) = α (H(π(·|s)) − H̄), H̄ = target_entropy_scale · log(#valid actions).
+All three losses come from the same parameters and are applied together (see ``sac.py``).
+Masked actions have π = 0, so they drop out of every sum, and the target entropy counts only
+the valid ones.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+from torch import nn
+
+from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.networks import TwinCritic, mlp, polyak_update
+from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
+from mdrlbt.rl.sampling import categorical_log_prob, gumbel_max_sample, masked_logits
+from mdrlbt.rl.transitions import ActionSpace, Decision
+
+
+class DiscreteSAC(OffPolicyLearner):
+    def __init__(
+        self, settings: BrainSettings, obs_size: int, space: ActionSpace, seed: int = 0
+    ) -> None:
+        if not space.discrete:
+            raise ValueError("DiscreteSAC is for discrete actions; use SAC for continuous ones")
+        super().__init__(settings, obs_size, space, seed)
+        net = settings.network_settings
+        self.actor = mlp(obs_size, space.size, net, out_gain=0.01)
+        self.critic = TwinCritic(obs_size, space.size, net)
+        self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+        self.optimizer = self.make_optimizer(self.actor, self.critic)
+
+    def act(
+        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
+    ) -> Decision:
+        with torch.inference_mode():
+            logits = self.actor(torch.from_numpy(self.normalizer.normalize(obs)))
+            logits = masked_logits(logits, None if mask is None else torch.from_numpy(mask))
+            if deterministic:
+                actions = torch.argmax(logits, -1)
+            else:
+                actions = gumbel_max_sample(logits, self.generator)
+            log_probs = categorical_log_prob(torch.log_softmax(logits, -1), actions)
+        return Decision(actions.numpy(), log_probs.numpy())
+
+    def _policy(self, obs: torch.Tensor, mask: torch.Tensor | None):
+        log_pi = torch.log_softmax(masked_logits(self.actor(obs), mask), -1)
+        return log_pi.exp(), log_pi
+
+    def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
+        pi, log_pi = self._policy(batch.obs, batch.masks)
+        entropy = -(pi * log_pi).sum(-1)
+        valid = self.space.size if batch.masks is None else batch.masks.sum(-1).float()
+        target_entropy = self.hp.target_entropy_scale * torch.log(torch.as_tensor(valid))
+        alpha_loss = (self.log_alpha * (entropy.detach() - target_entropy)).mean()
+        alpha = self.alpha
+
+        with torch.no_grad():
+            next_pi, next_log_pi = self._policy(batch.next_obs, batch.next_masks)
+            next_q = self.critic_target(batch.next_obs).min(0).values
+            soft_value = (next_pi * (next_q - alpha * next_log_pi)).sum(-1)
+            target = batch.rewards + batch.discounts * batch.not_terminated * soft_value
+        q_all = self.critic(batch.obs)
+        q = q_all.gather(-1, batch.actions.view(1, -1, 1).expand(2, -1, 1)).squeeze(-1)
+        critic_loss = 0.5 * (q - target).pow(2).mean(-1).sum()
+
+        min_q = q_all.detach().min(0).values
+        actor_loss = (pi * (alpha * log_pi - min_q)).sum(-1).mean()
+        losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
+        values = self.step(losses, self.optimizer)
+        polyak_update(self.critic_target, self.critic, self.hp.tau)
+        return {**values, "alpha": float(alpha)}
+
+    def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
+        return {
+            "actor": self.actor,
+            "critic": self.critic,
+            "critic_target": self.critic_target,
+            "optimizer": self.optimizer,
+            **self.base_modules(),
+        }
