@@ -32,8 +32,8 @@ def xml_attr_text(value: str) -> str:
 def xml_text(value: str) -> str:
     """``value`` escaped for element text (a carriage return kept as a reference, since
     XML parsers turn a literal one into a line feed)."""
-    return value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace(
-        "\r", "&#13;"
+    return (
+        value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("\r", "&#13;")
     )
 
 
