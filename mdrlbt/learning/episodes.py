@@ -17,6 +17,7 @@ from typing import Protocol
 
 import numpy as np
 
+from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brain import Brain
 from mdrlbt.learning.control_loop import ControlLoop, finished
@@ -117,15 +118,24 @@ class EpisodeRunner:
             scores[tree_done] = done_scores
             times[tree_done] = done_times
         copies = np.flatnonzero(ended)
-        succeeded = statuses[copies] == 2  # Status.SUCCESS
+        succeeded = statuses[copies] == Status.SUCCESS
         self._restart(copies)
         return EpisodeResults(copies, scores[copies], times[copies], succeeded & tree_done[copies])
 
     def _restart(self, copies: np.ndarray) -> None:
+        self.end_episodes(copies)
+        self.begin_episodes(copies)
+
+    def end_episodes(self, copies: np.ndarray) -> None:
+        """Halt the trees of ``copies`` (their running learning nodes end truncated) and hand
+        every closed transition to the learners."""
         for copy in copies.tolist():
             self.trees[copy].halt()
         for brain in self.brains:
             brain.flush()
+
+    def begin_episodes(self, copies: np.ndarray) -> None:
+        """Reset ``copies`` in place; their trees start again on the next step."""
         self.world.reset(copies)
         self.world_version[0] += 1
         self.ledger[copies] = 0.0

@@ -1,0 +1,181 @@
+"""From a tree file to a running session: compile with the learning node classes, make the
+world, one brain per declared brain with its sizes, and one attached tree per copy.
+
+Problems a designer can fix (an unknown action space or observation group, a goal the
+scenario does not have, no scenario) are reported as diagnostics at the place in the file
+that causes them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from mdrlbt.bt.registry import Registry, default_registry
+from mdrlbt.compiler import Blueprint, compile_tree
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.loader import load_document
+from mdrlbt.dsl.model import NodeDoc, TreeDocument
+from mdrlbt.learning.action_node import Learn
+from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.learners import learner_factory
+from mdrlbt.learning.option_node import LearningFallback, LearningSequence
+from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
+from mdrlbt.rl.transitions import ActionSpace
+from mdrlbt.training.sim_binding import (
+    ACTION_SPACES,
+    GoalFactory,
+    LearningCopyView,
+    ObserverCache,
+    SimWorld,
+)
+
+LEARNING_CLASSES: dict[str, type] = {
+    "Learn": Learn,
+    "LearningSequence": LearningSequence,
+    "LearningFallback": LearningFallback,
+}
+
+
+def learning_registry() -> Registry:
+    """The default registry with the learning node types bound to the classes that run them."""
+    registry = default_registry().copy()
+    for name, cls in LEARNING_CLASSES.items():
+        declared = registry.get(name)
+        if declared is not None:
+            registry.add(replace(declared, factory=cls), replace=True)
+    return registry
+
+
+@dataclass
+class Prepared:
+    doc: TreeDocument
+    blueprint: Blueprint
+    specs: list[BrainSpec]
+    sim: SimWorld
+
+
+def _error(pos: SourcePos, message: str, hint: str, code: str) -> DiagnosticError:
+    return DiagnosticError([Diagnostic(pos, message, hint, code)])
+
+
+def _uses(doc: TreeDocument) -> dict[str, NodeDoc]:
+    """The first learning node using each brain."""
+    found: dict[str, NodeDoc] = {}
+    stack = list(doc.trees.values())
+    while stack:
+        node = stack.pop()
+        brain = node.attr("brain")
+        if node.kind in LEARNING_CLASSES and brain is not None:
+            found.setdefault(brain, node)
+        stack.extend(node.children)
+    return found
+
+
+def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[BrainSpec]:
+    specs: list[BrainSpec] = []
+    uses = _uses(doc)
+    groups = list(sim.world.sizes)
+    for name, settings in blueprint.brains.items():
+        brain_doc = doc.brains[name]
+        unknown = [g for g in settings.observations if g not in sim.world.sizes]
+        if unknown:
+            pos = brain_doc.key_pos.get("observations", brain_doc.pos)
+            raise _error(
+                pos,
+                f"brain '{name}': unknown observation group '{unknown[0]}'",
+                f"valid groups: {', '.join(groups)}",
+                "brain.observations",
+            )
+        world_size = sim.observation_size(settings.observations)
+        if settings.actions is not None:
+            space = ACTION_SPACES.get(settings.actions)
+            if space is None:
+                raise _error(
+                    brain_doc.key_pos.get("actions", brain_doc.pos),
+                    f"brain '{name}': unknown action space '{settings.actions}'",
+                    f"valid action spaces: {', '.join(ACTION_SPACES)}",
+                    "brain.actions",
+                )
+            specs.append(BrainSpec(name, settings, BrainKind.ACTION, space, world_size))
+            continue
+        node = uses.get(name)
+        children = len(node.children) if node is not None else 1
+        specs.append(
+            BrainSpec(name, settings, BrainKind.OPTION, ActionSpace(True, children), world_size)
+        )
+    return specs
+
+
+def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
+    """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file."""
+    from mdrlbt.sim.world import World
+
+    doc = load_document(str(tree_path))
+    blueprint = compile_tree(doc, learning_registry())
+    if doc.scenario is None:
+        raise _error(
+            doc.pos,
+            "the tree names no scenario",
+            "add 'scenario: fire_rescue_1' (or another scenario) at the top of the file",
+            "scenario.missing",
+        )
+    sim = SimWorld(World(doc.scenario, n_envs, seed=seed))
+    check_goals(doc, sim)
+    return Prepared(doc, blueprint, brain_specs(doc, blueprint, sim), sim)
+
+
+def check_goals(doc: TreeDocument, sim: SimWorld) -> None:
+    """Every ``Learn`` node's goal must be one the scenario has."""
+    goals = GoalFactory(sim)
+    problems: list[Diagnostic] = []
+    stack = list(doc.trees.values())
+    while stack:
+        node = stack.pop()
+        stack.extend(node.children)
+        if node.kind != "Learn":
+            continue
+        predicate, target = node.attr("goal") or "", node.attr("target") or ""
+        try:
+            goals(predicate, target, 0)
+        except ValueError as error:
+            where = node.attrs.get("target" if predicate in ("reach", "task") else "goal")
+            pos = where.pos if where is not None else node.pos
+            problems.append(Diagnostic(pos, f"Learn: {error}", "", "learning.goal"))
+    if problems:
+        raise DiagnosticError(sorted(problems, key=lambda d: (d.pos.line, d.pos.column)))
+
+
+def start_session(prepared: Prepared, seed: int) -> Session:
+    """Brains, one attached tree instance per copy, and the episode runner."""
+    sim, blueprint = prepared.sim, prepared.blueprint
+    world = sim.world
+    runtime = make_runtime(
+        prepared.specs, sim.n_envs, sim.times(), GoalFactory(sim), ObserverCache(sim)
+    )
+    order = {name: index for index, name in enumerate(runtime.brains)}
+
+    def make_tree(copy: int):  # noqa: ANN202
+        view = LearningCopyView(world, copy, runtime.copy(copy))
+        return blueprint.instantiate(context=view, clock=lambda: float(world.state.time[copy]))
+
+    def learners(brain: Brain):  # noqa: ANN202
+        return learner_factory(brain.settings, seed + 1000 * order[brain.name])
+
+    action_out = np.zeros(sim.n_envs, dtype=np.int64)
+    if any(s.kind is BrainKind.ACTION and not s.space.discrete for s in prepared.specs):
+        action_out = np.zeros((sim.n_envs, 2), dtype=np.float32)
+    try:
+        return build_session(
+            sim,
+            runtime,
+            make_tree,
+            learners,
+            action_out,
+            sim.max_episode_steps(),
+            sim.version,
+        )
+    except ValueError as error:
+        raise _error(prepared.doc.pos, str(error), "", "learning.attach") from None

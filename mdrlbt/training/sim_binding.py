@@ -1,0 +1,203 @@
+"""The MuJoCo ``World`` as the learning layer sees it: goals, observations, action spaces.
+
+- ``SimWorld`` adapts a ``World`` to ``ScenarioWorld`` (arrays over copies).
+- ``LearningCopyView`` is the context of a copy's tree: the scenario's ``CopyView`` (so
+  scenario nodes work unchanged) plus ``learning``, the copy's link to the brains.
+- Goals: ``reach`` an object (the task that reaches it), ``task`` by name, or ``complete``
+  (every required task of the episode: the flat baseline's goal).
+- Observers gather rows of ``World.observe(groups)``, computed once per world change for all
+  copies (one ray cast for every copy), not once per request.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mdrlbt.bt.node import TreeNode
+from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.runtime import CopyLearning, Goal
+from mdrlbt.rl.transitions import ActionSpace
+from mdrlbt.sim.copy_view import CopyView
+from mdrlbt.sim.world import World
+
+ACTION_SPACES = {
+    "move4": ActionSpace(discrete=True, size=4),
+    "thrust_turn": ActionSpace(
+        discrete=False,
+        size=2,
+        low=np.array([-1.0, -1.0], dtype=np.float32),
+        high=np.array([1.0, 1.0], dtype=np.float32),
+    ),
+}
+GOAL_PREDICATES = ("reach", "task", "complete")
+"""Goals a ``Learn`` node may have; an empty goal never holds (the node runs until halted)."""
+
+
+class LearningCopyView(CopyView):
+    __slots__ = ("learning",)
+
+    def __init__(self, world: World, index: int, learning: CopyLearning) -> None:
+        super().__init__(world, index)
+        self.learning = learning
+
+
+class SimWorld:
+    """``ScenarioWorld`` over a ``World``; ``version[0]`` counts changes of the world state
+    (steps, resets, new targets) so observers know when to recompute."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self.n_envs = world.n_envs
+        self.version = [0]
+        self.decision_seconds = float(world.scene.decision_seconds)
+        self.time_limit = float(world.config.time_limit)
+
+    def set_actions(self, actions: np.ndarray) -> None:
+        self.world.set_actions(actions)
+
+    def step(self) -> None:
+        self.world.step()
+
+    def reset(self, copies: np.ndarray) -> None:
+        self.world.reset(copies)
+
+    def mark_finished(self, mask: np.ndarray) -> None:
+        self.world.mark_finished(mask)
+
+    def times(self) -> np.ndarray:
+        return self.world.state.time
+
+    def scores(self) -> np.ndarray:
+        return self.world.scores()
+
+    def wall_contacts(self) -> np.ndarray:
+        return self.world.state.wall_contacts
+
+    def rule_breaks(self) -> np.ndarray:
+        return self.world.state.violations.sum(axis=1)
+
+    def timed_out(self) -> np.ndarray:
+        return self.world.state.timed_out
+
+    def max_episode_steps(self) -> int:
+        """Control steps in a time limit, plus slack for trees that outlive a finished world."""
+        return int(np.ceil(self.time_limit / self.decision_seconds)) + 10
+
+    def observation_size(self, groups: list[str]) -> int:
+        return sum(self.world.sizes[g] for g in groups)
+
+
+class GroupsObserver:
+    """Rows of ``World.observe(groups)``, recomputed for all copies when the world changed."""
+
+    def __init__(self, sim: SimWorld, groups: tuple[str, ...]) -> None:
+        self.sim = sim
+        self.groups = groups
+        self.size = sim.observation_size(list(groups))
+        self._seen = -1
+        self._rows = np.zeros((sim.n_envs, self.size), dtype=np.float32)
+
+    def gather(self, copies: np.ndarray, out: np.ndarray) -> None:
+        version = self.sim.version[0]
+        if self._seen != version:
+            if self.groups:
+                self._rows[:] = self.sim.world.observe(self.groups)
+            self._seen = version
+        np.take(self._rows, copies, axis=0, out=out)
+
+
+class ObserverCache:
+    """One observer per group list (nodes of one brain share it)."""
+
+    def __init__(self, sim: SimWorld) -> None:
+        self.sim = sim
+        self._made: dict[tuple[str, ...], GroupsObserver] = {}
+
+    def __call__(self, brain: Brain, node: TreeNode) -> GroupsObserver:
+        key = tuple(brain.settings.observations)
+        if key not in self._made:
+            self._made[key] = GroupsObserver(self.sim, key)
+        return self._made[key]
+
+
+class ReachGoal:
+    """Done when the task is done; impossible when the episode does not require it (its
+    object is absent). Starting aims the copy's ``target`` observation at the object."""
+
+    __slots__ = ("view", "task", "obj", "version")
+
+    def __init__(self, view: CopyView, task: int, obj: int, version: list[int]) -> None:
+        self.view, self.task, self.obj, self.version = view, task, obj, version
+
+    def start(self) -> None:
+        if self.obj >= 0:
+            self.view.set_target_at(self.obj)
+            self.version[0] += 1
+
+    def reached(self) -> bool:
+        return self.view.task_done_at(self.task)
+
+    def impossible(self) -> bool:
+        return not self.view.task_required_at(self.task)
+
+
+class CompleteGoal:
+    """Done when every task the episode requires is done (the whole scenario)."""
+
+    __slots__ = ("world", "index")
+
+    def __init__(self, world: World, index: int) -> None:
+        self.world, self.index = world, index
+
+    def start(self) -> None:
+        return
+
+    def reached(self) -> bool:
+        return bool(self.world.state.succeeded[self.index])
+
+    def impossible(self) -> bool:
+        return False
+
+
+class NoGoal:
+    __slots__ = ()
+
+    def start(self) -> None:
+        return
+
+    def reached(self) -> bool:
+        return False
+
+    def impossible(self) -> bool:
+        return False
+
+
+class GoalFactory:
+    def __init__(self, sim: SimWorld) -> None:
+        self.sim = sim
+        config = sim.world.config
+        self.task_names = list(sim.world.rules.task_names)
+        self.reach = {spec.reach: name for name, spec in config.tasks.items()}
+
+    def __call__(self, predicate: str, target: str, copy: int) -> Goal:
+        world = self.sim.world
+        if predicate == "":
+            return NoGoal()
+        if predicate == "complete":
+            return CompleteGoal(world, copy)
+        if predicate == "reach":
+            task = self.reach.get(target)
+            if task is None:
+                valid = ", ".join(sorted(self.reach))
+                raise ValueError(f"goal 'reach': no task reaches {target!r} (valid: {valid})")
+            obj = world.object_index(target)
+        elif predicate == "task":
+            if target not in self.task_names:
+                valid = ", ".join(self.task_names)
+                raise ValueError(f"goal 'task': {target!r} is not a task (valid: {valid})")
+            task, obj = target, world.object_index(world.config.tasks[target].reach)
+        else:
+            valid = ", ".join(GOAL_PREDICATES)
+            raise ValueError(f"unknown goal {predicate!r} (valid: {valid})")
+        view = world.view(copy)
+        return ReachGoal(view, world.task_index(task), obj, self.sim.version)

@@ -1,0 +1,82 @@
+"""``load_trained``: a finished (or checkpointed) run, ready to be evaluated.
+
+Evaluation builds a fresh world and fresh trees, loads every brain from the run's latest
+checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
+sampling from the policies. Each copy contributes its first episodes in turn, so short
+episodes are not favoured over long ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint, restore_brains
+from mdrlbt.learning.session import Session
+from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.training.run_dir import read_config
+from mdrlbt.training.setup import prepare, start_session
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    scores: np.ndarray
+    times: np.ndarray
+    succeeded: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrainedRun:
+    run_dir: Path
+    config: dict[str, Any]
+    tree_path: Path
+    checkpoint: Path
+
+    def session(self, n_envs: int, seed: int, deterministic: bool = True) -> Session:
+        """A session whose brains act from the trained weights and never learn."""
+        prepared = prepare(self.tree_path, n_envs, seed)
+        session = start_session(prepared, seed)
+        restore_brains(read_checkpoint(self.checkpoint), session.brains, self.checkpoint, False)
+        for brain in session.brains.values():
+            brain.learning = False
+            brain.deterministic = deterministic
+        return session
+
+    def evaluate(
+        self, episodes: int, n_envs: int = 64, seed: int = 1, deterministic: bool = True
+    ) -> Evaluation:
+        n_envs = max(1, min(n_envs, episodes))
+        runner = self.session(n_envs, seed, deterministic).runner
+        quota = -(-episodes // n_envs)
+        scores = np.full((n_envs, quota), np.nan)
+        times = np.full((n_envs, quota), np.nan)
+        succeeded = np.zeros((n_envs, quota), dtype=bool)
+        done = np.zeros(n_envs, dtype=np.int64)
+        while (done < quota).any():
+            results = runner.step()
+            if results is None:
+                continue
+            for i, copy in enumerate(results.copies.tolist()):
+                slot = done[copy]
+                if slot < quota:
+                    scores[copy, slot] = results.scores[i]
+                    times[copy, slot] = results.times[i]
+                    succeeded[copy, slot] = results.succeeded[i]
+                    done[copy] += 1
+        order = np.argsort(np.tile(np.arange(quota), n_envs), kind="stable")[:episodes]
+        return Evaluation(
+            scores.reshape(-1)[order], times.reshape(-1)[order], succeeded.reshape(-1)[order]
+        )
+
+
+def load_trained(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
+    """The run in ``run_dir`` with its latest checkpoint (or ``checkpoint``)."""
+    run_dir = Path(run_dir)
+    config = read_config(run_dir)
+    path = Path(checkpoint) if checkpoint is not None else latest_checkpoint(run_dir)
+    if path is None:
+        raise CheckpointError(run_dir, "holds no checkpoint (train it first)")
+    return TrainedRun(run_dir, config, run_dir / config["tree_file"], path)

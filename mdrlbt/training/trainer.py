@@ -1,0 +1,234 @@
+"""``train``: compile a tree, run ``n_envs`` copies of its scenario, train its brains.
+
+Loop (one control step of all copies per iteration, ``EpisodeRunner.step``): tick the trees,
+answer the decision requests in one batch per brain, step the world, route the rewards,
+restart the copies whose episode ended; brains update as soon as their buffers are ready
+(PPO: ``buffer_size`` transitions; SAC: every ``steps_per_update``). ``steps`` count control
+steps summed over copies, like ML-Agents' step counter.
+
+Checkpoints are synchronization points: every running episode is ended (truncated, so the
+learners bootstrap) and every copy restarts after the checkpoint is written. A resumed run
+restores the learners (weights, optimizers, normalizers, counters, random state, rollout
+buffer) and the world's random state, then restarts every copy, so it continues exactly as
+the uninterrupted run continued after that checkpoint (a replay buffer is restored only
+with ``save_replay_buffer``). Ctrl-C is caught between steps and writes a checkpoint.
+"""
+
+from __future__ import annotations
+
+import signal
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mdrlbt.learning.checkpoints import (
+    checkpoint_path,
+    init_brain,
+    read_checkpoint,
+    restore_brains,
+    save_checkpoint,
+    trainer_state,
+)
+from mdrlbt.learning.session import Session
+from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.training.metrics import EpisodeTally, MetricsLog
+from mdrlbt.training.run_dir import prepare_run_dir, read_config, write_config
+from mdrlbt.training.setup import Prepared, prepare, start_session
+
+DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml"
+DEFAULT_N_ENVS = 16
+DEFAULT_CHECKPOINT_EVERY = 100_000
+DEFAULT_LOG_EVERY = 10_000
+
+
+@dataclass(frozen=True)
+class Progress:
+    steps: int
+    total_steps: int
+    episodes: int
+    score_mean: float
+    time_mean: float
+    steps_per_second: float
+
+
+@dataclass(frozen=True)
+class RunResult:
+    run_dir: Path
+    steps: int
+    episodes: int
+    checkpoint: Path
+    interrupted: bool
+    last_metrics: dict[str, float]
+
+
+class _Stop:
+    requested = False
+
+
+@contextmanager
+def _catch_interrupt() -> Iterator[_Stop]:
+    """Turn Ctrl-C into a flag the loop checks between steps (only in the main thread)."""
+    stop = _Stop()
+
+    def request(signum: int, frame: object) -> None:
+        stop.requested = True
+
+    try:
+        previous = signal.signal(signal.SIGINT, request)
+    except ValueError:
+        yield stop
+        return
+    try:
+        yield stop
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def train(
+    tree_path: str | Path | None,
+    steps: int,
+    run_dir: str | Path,
+    seed: int = 0,
+    n_envs: int = DEFAULT_N_ENVS,
+    resume: bool = False,
+    force: bool = False,
+    init_from: str | Path | None = None,
+    progress: Callable[[Progress], None] | None = None,
+    checkpoint_every: int = DEFAULT_CHECKPOINT_EVERY,
+    log_every: int = DEFAULT_LOG_EVERY,
+) -> RunResult:
+    """Train until ``steps`` total control steps (a resumed run counts its earlier steps).
+
+    Resuming takes the tree copy, seed and ``n_envs`` from the run directory. Raises
+    ``DiagnosticError`` for a bad tree, ``RunDirError`` for a run directory that cannot be
+    used, ``CheckpointError`` for a checkpoint that cannot be read.
+    """
+    run_dir = Path(run_dir)
+    if resume:
+        config = read_config(run_dir)
+        tree_path, seed, n_envs = run_dir / config["tree_file"], config["seed"], config["n_envs"]
+        checkpoint_every, log_every = config["checkpoint_every"], config["log_every"]
+    tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
+    prepared = prepare(tree_path, n_envs, seed)
+    resume_from = prepare_run_dir(run_dir, resume, force)
+    session = start_session(prepared, seed)
+    runner = session.runner
+    episodes = 0
+    if resume_from is not None:
+        episodes = _resume(session, prepared, resume_from)
+    else:
+        _init_brains(session, tree_path, init_from)
+        write_config(
+            run_dir, tree_path, _config(prepared, seed, n_envs, checkpoint_every, log_every)
+        )
+    metrics = MetricsLog(run_dir, list(session.brains.values()), resume_from is not None)
+    tally = EpisodeTally(total=episodes)
+    next_log = (runner.total_steps // log_every + 1) * log_every
+    next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
+    row: dict[str, float] = {}
+    with _catch_interrupt() as stop:
+        while runner.total_steps < steps and not stop.requested:
+            results = runner.step()
+            if results is not None:
+                tally.add(results)
+            if runner.total_steps >= next_log:
+                next_log += log_every
+                row = metrics.write(runner.total_steps, tally)
+                if progress is not None:
+                    progress(_progress(row, steps))
+            if runner.total_steps >= next_checkpoint:
+                next_checkpoint += checkpoint_every
+                _checkpoint(session, prepared, run_dir, tally.total)
+    last = _checkpoint(session, prepared, run_dir, tally.total)
+    metrics.close()
+    return RunResult(run_dir, runner.total_steps, tally.total, last, stop.requested, row)
+
+
+def _progress(row: dict[str, float], total: int) -> Progress:
+    return Progress(
+        int(row["steps"]),
+        total,
+        int(row["episodes"]),
+        row["score_mean"],
+        row["time_mean"],
+        row["steps_per_second"],
+    )
+
+
+def _config(prepared: Prepared, seed: int, n_envs: int, every: int, log: int) -> dict:
+    return {
+        "scenario": prepared.doc.scenario,
+        "seed": seed,
+        "n_envs": n_envs,
+        "checkpoint_every": every,
+        "log_every": log,
+        "brains": {
+            spec.name: {
+                "kind": str(spec.kind),
+                "observation_size": spec.world_obs_size,
+                "action_size": spec.space.size,
+                "settings": spec.settings.model_dump(mode="json"),
+            }
+            for spec in prepared.specs
+        },
+    }
+
+
+def _checkpoint(session: Session, prepared: Prepared, run_dir: Path, episodes: int) -> Path:
+    runner, world = session.runner, prepared.sim.world
+    everyone = np.arange(runner.world.n_envs)
+    runner.end_episodes(everyone)
+    state = {
+        "steps": runner.total_steps,
+        "episodes": episodes,
+        "world_rng": world.rng.bit_generator.state,
+    }
+    path = checkpoint_path(run_dir, runner.total_steps)
+    save_checkpoint(path, session.brains, state)
+    runner.begin_episodes(everyone)
+    return path
+
+
+def _resume(session: Session, prepared: Prepared, path: Path) -> int:
+    payload = read_checkpoint(path)
+    restore_brains(payload, session.brains, path, with_buffers=True)
+    state = trainer_state(payload)
+    runner = session.runner
+    try:
+        prepared.sim.world.rng.bit_generator.state = state["world_rng"]
+        runner.total_steps = int(state["steps"])
+    except (KeyError, TypeError, ValueError):
+        raise CheckpointError(path, "has no trainer state (it was not written by train)") from None
+    runner.begin_episodes(np.arange(runner.world.n_envs))
+    return int(state.get("episodes", 0))
+
+
+def _init_brains(session: Session, tree_path: Path, init_from: str | Path | None) -> None:
+    """Per-brain ``init_from`` (relative to the tree file), else the run-wide ``init_from``
+    for the brains its checkpoint has."""
+    shared = None if init_from is None else Path(init_from)
+    shared_used = False
+    for brain in session.brains.values():
+        own = brain.settings.init_from
+        if own is not None:
+            source = Path(own)
+            if not source.is_absolute() and not source.exists():
+                source = tree_path.parent / source
+            init_brain(brain, source)
+        elif shared is not None:
+            try:
+                init_brain(brain, shared)
+                shared_used = True
+            except CheckpointError as error:
+                if "has no brain" not in error.problem:
+                    raise
+    if (
+        shared is not None
+        and not shared_used
+        and not any(b.settings.init_from for b in session.brains.values())
+    ):
+        names = ", ".join(session.brains)
+        raise CheckpointError(shared, f"has none of this tree's brains ({names})")
