@@ -33,9 +33,9 @@ import os
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePos
 from mdrlbt.dsl.model import FORMAT_VERSION, Attribute, BrainDoc, NodeDoc, TreeDocument
 from mdrlbt.dsl.names import choices_hint, name_problem
-from mdrlbt.dsl.node_models import CATEGORIES, PORT_ATTRIBUTES, PORT_ELEMENTS
 from mdrlbt.dsl.source import SourceText, read_source
 from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainReader
+from mdrlbt.dsl.xml_node_models import read_node_models
 from mdrlbt.dsl.xml_reader import XElement, parse_xml
 
 ROOT_ATTRIBUTES = ("BTCPP_format", "main_tree_to_execute", "mdrlbt", "name", "scenario")
@@ -309,69 +309,7 @@ class _XmlLoader:
 
     def node_models(self, element: XElement) -> None:
         self.no_text(element)
-        for model in element.children:
-            if model.tag not in CATEGORIES:
-                self.error(
-                    model.pos,
-                    f"unknown node model <{model.tag}>",
-                    choices_hint(model.tag, CATEGORIES),
-                    "xml.model",
-                )
-                continue
-            id_attr = model.attrs.get("ID")
-            if id_attr is None:
-                self.error(model.pos, f"<{model.tag}> needs ID=", "", "xml.model_id")
-                continue
-            if id_attr.value in self.doc.node_models:
-                self.error(
-                    id_attr.pos,
-                    f"node model '{id_attr.value}' is declared twice",
-                    f"the first is at {self.doc.node_model_pos[id_attr.value]}",
-                    "xml.model_twice",
-                )
-                continue
-            entry: dict[str, object] = {"category": model.tag}
-            extra = {k: a.value for k, a in model.attrs.items() if k != "ID"}
-            ports = self.ports(model)
-            if ports:
-                entry["ports"] = ports
-            if extra:
-                entry["attributes"] = extra
-            self.doc.node_models[id_attr.value] = entry
-            self.doc.node_model_pos[id_attr.value] = id_attr.pos
-
-    def ports(self, model: XElement) -> dict[str, dict[str, str]]:
-        ports: dict[str, dict[str, str]] = {}
-        for port in model.children:
-            direction = PORT_ELEMENTS.get(port.tag)
-            if direction is None:
-                self.warn(
-                    port.pos,
-                    f"<{port.tag}> in a node model is ignored",
-                    "ports are " + ", ".join(f"<{p}>" for p in PORT_ELEMENTS),
-                    "xml.model_child",
-                )
-                continue
-            name = port.attrs.get("name")
-            if name is None:
-                self.error(port.pos, f"<{port.tag}> needs name=", "", "xml.port_name")
-                continue
-            spec = {"direction": direction}
-            for key, attr in port.attrs.items():
-                if key not in PORT_ATTRIBUTES:
-                    self.error(
-                        attr.pos,
-                        f"unknown attribute '{key}' on <{port.tag}>",
-                        choices_hint(key, PORT_ATTRIBUTES),
-                        "xml.port_attribute",
-                    )
-                elif key != "name":
-                    spec[key] = attr.value
-            description = port.text.strip()
-            if description:
-                spec["description"] = description
-            ports[name.value] = spec
-        return ports
+        read_node_models(element, self.doc, self.diagnostics)
 
     def brains(self, element: XElement, source: SourceText) -> None:
         self.no_text(element)

@@ -133,10 +133,8 @@ class _YamlReader:
             elif key.text in ("name", "scenario"):
                 setattr(doc, key.text, self.text(value, f"'{key.text}'"))
             elif key.text == "main_tree":
-                if isinstance(value, YScalar) and self.text(value, "'main_tree'") is not None:
+                if self.text(value, "'main_tree'") is not None and isinstance(value, YScalar):
                     doc.main_tree = self.name(value, "tree ID") or doc.main_tree
-                else:
-                    self.text(value, "'main_tree'")
             elif key.text == "brains":
                 self.brains(value, doc)
             elif key.text == "node_models":
