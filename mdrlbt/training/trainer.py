@@ -129,6 +129,7 @@ def train(
     next_log = (runner.total_steps // log_every + 1) * log_every
     next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}
+    last: Path | None = None
     with _catch_interrupt() as stop:
         while runner.total_steps < steps and not stop.requested:
             results = runner.step()
@@ -141,8 +142,9 @@ def train(
                     progress(_progress(row, steps))
             if runner.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
-                _checkpoint(session, prepared, run_dir, tally.total)
-    last = _checkpoint(session, prepared, run_dir, tally.total)
+                last = _checkpoint(session, prepared, run_dir, tally.total)
+    if last is None or last != checkpoint_path(run_dir, runner.total_steps):
+        last = _checkpoint(session, prepared, run_dir, tally.total)
     metrics.close()
     return RunResult(run_dir, runner.total_steps, tally.total, last, stop.requested, row)
 

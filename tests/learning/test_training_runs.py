@@ -1,0 +1,133 @@
+"""``train`` on the real fire_rescue_1 scene with tiny budgets: resume, checkpoints, run dirs."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import pytest
+import torch
+
+from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint
+from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.training import RunDirError, load_trained, train
+
+TREE = """\
+mdrlbt: 1
+name: tiny
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 2}
+    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}
+  planner:
+    algorithm: ppo
+    observations: [tasks]
+    hyperparameters: {batch_size: 4, buffer_size: 8, num_epoch: 1}
+    network_settings: {hidden_units: 8, num_layers: 1}
+root:
+  LearningSequence:
+    brain: planner
+    time_reward: -0.1
+    children:
+      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 20}
+      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 20}
+"""
+RUN = {"seed": 5, "n_envs": 4, "checkpoint_every": 400, "log_every": 200}
+
+
+@pytest.fixture
+def tree(tmp_path: Path) -> Path:
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TREE)
+    return path
+
+
+def brain_weights(checkpoint: Path) -> dict[str, torch.Tensor]:
+    brains = read_checkpoint(checkpoint)["brains"]
+    return {
+        f"{brain}.{key}": value
+        for brain, state in brains.items()
+        for key, value in state["modules"]["network"].items()
+    }
+
+
+def test_resume_continues_counters_and_reproduces_the_next_update(
+    tree: Path, tmp_path: Path
+) -> None:
+    whole = train(tree, 800, tmp_path / "whole", **RUN)
+    first = train(tree, 400, tmp_path / "parts", **RUN)
+    assert first.steps == 400
+    resumed = train(None, 800, tmp_path / "parts", resume=True)
+    assert resumed.steps == whole.steps == 800
+    assert resumed.episodes == whole.episodes
+    ours, theirs = read_checkpoint(resumed.checkpoint), read_checkpoint(whole.checkpoint)
+    for name in ("navigator", "planner"):
+        assert ours["brains"][name]["counters"] == theirs["brains"][name]["counters"]
+    assert ours["brains"]["navigator"]["counters"]["updates"] > 1.0
+    a, b = brain_weights(resumed.checkpoint), brain_weights(whole.checkpoint)
+    assert a.keys() == b.keys()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    with (tmp_path / "parts" / "metrics.csv").open() as rows:
+        steps = [int(float(row["steps"])) for row in csv.DictReader(rows)]
+    assert steps == [200, 400, 600, 800]
+
+
+def test_corrupt_checkpoint_is_a_clear_error(tree: Path, tmp_path: Path) -> None:
+    train(tree, 40, tmp_path / "run", **RUN)
+    checkpoint = latest_checkpoint(tmp_path / "run")
+    assert checkpoint is not None
+    checkpoint.write_bytes(b"not a checkpoint")
+    message = (
+        f"checkpoint {checkpoint}: is damaged or not an mdrlbt checkpoint "
+        "(resume from an earlier one)"
+    )
+    with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
+        train(None, 80, tmp_path / "run", resume=True)
+
+
+def test_existing_run_directory_needs_force(tree: Path, tmp_path: Path) -> None:
+    train(tree, 40, tmp_path / "run", **RUN)
+    message = (
+        f"run directory {tmp_path / 'run'} already exists; pass --force to overwrite it "
+        "or --resume to continue it"
+    )
+    with pytest.raises(RunDirError, match=f"^{re.escape(message)}$"):
+        train(tree, 40, tmp_path / "run", **RUN)
+    again = train(tree, 40, tmp_path / "run", force=True, **RUN)
+    assert again.steps == 40
+
+
+def test_resume_needs_a_checkpoint(tmp_path: Path) -> None:
+    (tmp_path / "empty").mkdir()
+    message = f"{tmp_path / 'empty'} is not a run directory (no config.json)"
+    with pytest.raises(RunDirError, match=f"^{re.escape(message)}$"):
+        train(None, 40, tmp_path / "empty", resume=True)
+
+
+def test_run_directory_holds_config_tree_metrics_and_tensorboard(
+    tree: Path, tmp_path: Path
+) -> None:
+    result = train(tree, 200, tmp_path / "run", **RUN)
+    names = sorted(p.name for p in (tmp_path / "run").iterdir())
+    assert names == ["checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml"]
+    assert any((tmp_path / "run" / "tensorboard").iterdir())
+    assert result.checkpoint == latest_checkpoint(tmp_path / "run")
+    evaluation = load_trained(tmp_path / "run").evaluate(3, n_envs=2, seed=0)
+    assert evaluation.scores.shape == evaluation.times.shape == (3,)
+
+
+def test_unknown_goal_target_is_reported_at_its_place(tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(TREE.replace("target: fire", "target: fyre"))
+    with pytest.raises(DiagnosticError) as caught:
+        train(path, 40, tmp_path / "run", **RUN)
+    assert str(caught.value) == (
+        f"{path}:22:48: error: Learn: goal 'reach': no task reaches 'fyre' "
+        "(valid: criminal, fire, victim)"
+    )
