@@ -1,0 +1,92 @@
+"""The ``eval`` and ``render`` commands (wired into ``mdrlbt.cli``'s app by ``register``).
+
+Module level imports only typer; the simulator, numpy and matplotlib load when a command
+runs. Bad input (a missing or invalid tree, an unknown scenario or object name) prints
+file:line:col diagnostics on stderr and exits with code 2.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, NoReturn
+
+import typer
+
+EXIT_INVALID = 2
+
+
+def _invalid(diagnostics: list) -> NoReturn:
+    for diagnostic in diagnostics:
+        typer.echo(str(diagnostic), err=True)
+    raise typer.Exit(EXIT_INVALID)
+
+
+def eval_command(
+    tree: Annotated[Path, typer.Argument(help="A tree file, or a training run directory.")],
+    episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+    envs: Annotated[int, typer.Option("--envs", min=1, help="Copies stepped together.")] = 256,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON.")] = False,
+    plot: Annotated[
+        Path | None, typer.Option("--plot", help="Write score and time histograms (PNG).")
+    ] = None,
+) -> None:
+    """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
+    and time and the completion rate."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.evaluate import evaluate
+    from mdrlbt.report import plot_distributions, summary_json, summary_table
+
+    progress = Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    )
+    try:
+        with progress:
+            task = progress.add_task("episodes", total=episodes)
+            summary, log = evaluate(
+                str(tree),
+                episodes,
+                seed=seed,
+                envs=envs,
+                on_progress=lambda done: progress.update(task, completed=done),
+            )
+    except DiagnosticError as error:
+        _invalid(error.diagnostics)
+    if as_json:
+        typer.echo(summary_json(summary))
+    else:
+        Console().print(summary_table(summary))
+    if plot is not None:
+        plot_distributions(summary, log, plot)
+
+
+def render_command(
+    tree: Annotated[Path, typer.Argument(help="A tree file.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("episode.gif"),
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the episode's placement.")] = 0,
+) -> None:
+    """Draw one episode from above as an animated GIF."""
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.render import render_episode
+
+    try:
+        trace, renderer = render_episode(str(tree), out, seed)
+    except DiagnosticError as error:
+        _invalid(error.diagnostics)
+    typer.echo(
+        f"{out}: {len(trace.times)} frames, {trace.times[-1]:.1f} s, score {trace.score:.1f} "
+        f"({renderer})"
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.command("eval")(eval_command)
+    app.command("render")(render_command)

@@ -1,0 +1,318 @@
+"""Evaluation: run a tree in many copies of its scenario for an exact number of episodes.
+
+One control step of the ``EvalLoop`` (DESIGN.md, "Execution with learning nodes"):
+
+1. the ``ticker`` ticks the tree of every copy whose episode counts (plain trees: one
+   ``tick_once`` each; a learning tree plugs in the learning ``ControlLoop.tick``, which
+   also lets its brains answer their decision requests);
+2. a copy whose root returned SUCCESS or FAILURE is marked finished (its clock stops);
+3. every ``DecisionSource`` answers its pending requests in one batch, writing actions into
+   the shared move4 action array: the ``Navigator`` for ``MoveTo`` nodes, and any other
+   answerer a caller adds (this is the hook between tick and step);
+4. the world steps; copies finished by their tree, by completing every task or by the time
+   limit end their episode: its score, time and completion are recorded, and the copy is
+   reset in place with a fresh tree instance.
+
+Episodes are counted exactly and without favouring short ones: copy ``i`` runs
+``episodes // n + (i < episodes % n)`` episodes and then stops, so the set of episodes
+does not depend on which ones end first. Results are recorded in the order episodes end
+(step, then copy index); with the same tree, seed and copies every number is identical.
+
+The learning trainer's ``mdrlbt.learning.episodes.EpisodeRunner`` is the same step with
+reward routing and no episode quota; this loop is the one for measuring.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from mdrlbt.bt.status import Status
+from mdrlbt.bt.tree import Tree
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+
+DEFAULT_ENVS = 256
+Ticker = Callable[[npt.NDArray[np.intp]], npt.NDArray[np.int8]]
+"""Ticks the trees of the given copies once; returns every copy's last root status."""
+Restart = Callable[[npt.NDArray[np.intp]], None]
+"""Makes the trees of the given copies start afresh (their world rows are reset after)."""
+
+
+class DecisionSource(Protocol):
+    def answer(self) -> None:
+        """Write the actions of every copy that asked since the last call."""
+
+
+class EvalWorld(Protocol):
+    n_envs: int
+    state: Any
+
+    def set_actions(self, actions: npt.ArrayLike) -> None: ...
+
+    def step(self) -> None: ...
+
+    def reset(self, mask: npt.ArrayLike | None = None) -> None: ...
+
+    def mark_finished(self, mask: npt.ArrayLike) -> None: ...
+
+    def scores(self) -> npt.NDArray[np.float64]: ...
+
+
+@dataclass(frozen=True)
+class EpisodeLog:
+    scores: npt.NDArray[np.float64]
+    times: npt.NDArray[np.float64]
+    completed: npt.NDArray[np.bool_]
+    """Whether every task the episode required was done."""
+
+
+@dataclass(frozen=True)
+class EvalSummary:
+    tree: str
+    scenario: str
+    episodes: int
+    envs: int
+    seed: int
+    score_mean: float
+    score_std: float
+    score_min: float
+    score_max: float
+    time_mean: float
+    time_std: float
+    time_min: float
+    time_max: float
+    completion_rate: float
+
+    @classmethod
+    def of(cls, log: EpisodeLog, tree: str, scenario: str, envs: int, seed: int) -> EvalSummary:
+        """Population statistics (ddof 0) of the logged episodes."""
+        s, t = log.scores, log.times
+        return cls(
+            tree, scenario, len(s), envs, seed,
+            float(s.mean()), float(s.std()), float(s.min()), float(s.max()),
+            float(t.mean()), float(t.std()), float(t.min()), float(t.max()),
+            float(log.completed.mean()),
+        )  # fmt: skip
+
+    def as_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+class PlainTicker:
+    """Ticks each given copy's tree once (trees of normal nodes)."""
+
+    def __init__(self, trees: list[Tree]) -> None:
+        self.trees = trees
+        self.statuses = np.zeros(len(trees), dtype=np.int8)
+
+    def __call__(self, copies: npt.NDArray[np.intp]) -> npt.NDArray[np.int8]:
+        trees, statuses = self.trees, self.statuses
+        for copy in copies.tolist():
+            statuses[copy] = trees[copy].tick_once()
+        return statuses
+
+
+def _tree_finished(statuses: npt.NDArray[np.int8]) -> npt.NDArray[np.bool_]:
+    return (statuses == Status.SUCCESS) | (statuses == Status.FAILURE)
+
+
+class EvalLoop:
+    def __init__(
+        self,
+        world: EvalWorld,
+        ticker: Ticker,
+        restart: Restart,
+        actions: npt.NDArray[np.int64],
+        answerers: Sequence[DecisionSource] = (),
+    ) -> None:
+        self.world = world
+        self.ticker = ticker
+        self.restart = restart
+        self.actions = actions
+        self.answerers = list(answerers)
+        self.steps = 0
+        self.counting = np.ones(world.n_envs, dtype=bool)
+        """Copies whose episodes are ticked and counted."""
+
+    def step(self) -> npt.NDArray[np.intp]:
+        """One control step of the counting copies; returns those whose episode ended (their
+        results are in the world's state until they are reset)."""
+        world, counting = self.world, self.counting
+        statuses = self.ticker(np.flatnonzero(counting))
+        done_by_tree = _tree_finished(statuses) & counting
+        if done_by_tree.any():
+            world.mark_finished(done_by_tree)
+        for answerer in self.answerers:
+            answerer.answer()
+        world.set_actions(self.actions)
+        world.step()
+        self.steps += 1
+        return np.flatnonzero(counting & world.state.finished)
+
+    def run(self, episodes: int, on_progress: Callable[[int], None] | None = None) -> EpisodeLog:
+        """Run ``episodes`` episodes over the world's copies (see the module docstring)."""
+        world = self.world
+        n = world.n_envs
+        if episodes < 1:
+            raise ValueError(f"episodes must be at least 1, got {episodes}")
+        quota = np.full(n, episodes // n) + (np.arange(n) < episodes % n)
+        self.counting[:] = quota > 0
+        scores = np.empty(episodes)
+        times = np.empty(episodes)
+        completed = np.empty(episodes, dtype=bool)
+        recorded = 0
+        state = world.state
+        while recorded < episodes:
+            ended = self.step()
+            if len(ended) == 0:
+                continue
+            end = recorded + len(ended)
+            scores[recorded:end] = world.scores()[ended]
+            times[recorded:end] = state.time[ended]
+            completed[recorded:end] = state.succeeded[ended]
+            recorded = end
+            quota[ended] -= 1
+            again = ended[quota[ended] > 0]
+            self.counting[ended[quota[ended] == 0]] = False
+            if len(again):
+                self.restart(again)
+                world.reset(again)
+            if on_progress is not None:
+                on_progress(recorded)
+        return EpisodeLog(scores, times, completed)
+
+
+# ---- trees from files
+
+
+def _fail(diagnostics: list[Diagnostic]) -> DiagnosticError:
+    return DiagnosticError(diagnostics)
+
+
+def _learning_nodes(doc: Any, registry: Any) -> list[Any]:
+    found, stack = [], list(doc.trees.values())
+    while stack:
+        node = stack.pop()
+        node_type = registry.get(node.kind)
+        if node_type is not None and node_type.learning:
+            found.append(node)
+        stack.extend(node.children)
+    return found
+
+
+def load_plain_tree(path: str) -> tuple[Any, Any]:
+    """The document and compiled blueprint of a tree of normal nodes; ``DiagnosticError``
+    for any problem with the file, its scenario or its scenario names."""
+    from mdrlbt.bt.registry import default_registry
+    from mdrlbt.compiler import compile_tree
+    from mdrlbt.dsl.loader import has_errors, read_document
+    from mdrlbt.sim.tree_checks import missing_scenario, unknown_scenario
+    from mdrlbt.sim.world import scenario_names
+
+    doc, diagnostics = read_document(path)
+    if doc is None or has_errors(diagnostics):
+        raise _fail(diagnostics)
+    blueprint = compile_tree(doc)
+    learning = _learning_nodes(doc, default_registry())
+    if learning:
+        raise _fail(
+            [
+                Diagnostic(
+                    node.pos,
+                    f"{node.kind} is a learning node: an untrained tree cannot be evaluated",
+                    "train it with 'mdrlbt train' and evaluate its run directory (runs/NAME)",
+                    code="eval-learning",
+                )
+                for node in learning
+            ]
+        )
+    valid = scenario_names()
+    if doc.scenario is None:
+        raise _fail([missing_scenario(doc, valid)])
+    if doc.scenario not in valid and not Path(doc.scenario).exists():
+        raise _fail([unknown_scenario(doc, valid)])
+    return doc, blueprint
+
+
+@dataclass
+class PreparedRun:
+    """A world with one tree per copy, ready for ``EvalLoop``."""
+
+    world: Any
+    trees: list[Tree]
+    loop: EvalLoop
+    scenario: str
+
+
+def prepare(path: str, envs: int, seed: int) -> PreparedRun:
+    """Load ``path`` (a tree file, or a training run directory through the trainer's
+    ``load_trained``) and build its world of ``envs`` copies."""
+    if Path(path).is_dir():
+        return _prepare_run_directory(path, envs, seed)
+    from mdrlbt.sim.navigator import Navigator
+    from mdrlbt.sim.nodes import TreeContext
+    from mdrlbt.sim.tree_checks import check_scenario_names
+    from mdrlbt.sim.world import World
+
+    doc, blueprint = load_plain_tree(path)
+    world = World(doc.scenario, envs, seed=seed)
+    problems = check_scenario_names(doc, world.rules, world.config.scenario)
+    if problems:
+        raise _fail(problems)
+    actions = np.zeros(envs, dtype=np.int64)
+    navigator = Navigator(world, actions)
+    contexts = [TreeContext(world, i, navigator) for i in range(envs)]
+
+    def make(copy: int) -> Tree:
+        context = contexts[copy]
+        return blueprint.instantiate(context=context, clock=context.clock)
+
+    trees = [make(i) for i in range(envs)]
+
+    def restart(copies: npt.NDArray[np.intp]) -> None:
+        for copy in copies.tolist():
+            trees[copy] = make(copy)
+
+    loop = EvalLoop(world, PlainTicker(trees), restart, actions, [navigator])
+    return PreparedRun(world, trees, loop, world.config.scenario)
+
+
+def _prepare_run_directory(path: str, envs: int, seed: int) -> PreparedRun:
+    """A trained run: ``mdrlbt.train.load_trained(path, envs, seed)`` is expected to return a
+    ``PreparedRun`` whose loop ticks with the learning ``ControlLoop`` (brains frozen)."""
+    try:
+        trainer = importlib.import_module("mdrlbt.train")
+        load_trained = trainer.load_trained
+    except (ModuleNotFoundError, AttributeError):
+        raise _fail(
+            [
+                Diagnostic(
+                    SourcePos(path, 1, 1),
+                    "evaluating a training run directory is not available in this version",
+                    "evaluate a tree file of normal nodes (.yaml or .xml)",
+                    code="eval-run",
+                )
+            ]
+        ) from None
+    prepared: PreparedRun = load_trained(path, envs, seed)
+    return prepared
+
+
+def evaluate(
+    path: str,
+    episodes: int,
+    seed: int = 0,
+    envs: int = DEFAULT_ENVS,
+    on_progress: Callable[[int], None] | None = None,
+) -> tuple[EvalSummary, EpisodeLog]:
+    """Evaluate the tree at ``path`` for exactly ``episodes`` episodes."""
+    copies = max(1, min(envs, episodes))
+    run = prepare(path, copies, seed)
+    log = run.loop.run(episodes, on_progress)
+    return EvalSummary.of(log, path, run.scenario, copies, seed), log
