@@ -32,13 +32,20 @@ UNSET: Any = _Unset()
 
 
 class Entry:
-    """One blackboard entry. ``value`` is ``UNSET`` until something writes it."""
+    """One blackboard entry. ``value`` is ``UNSET`` until something writes it; ``version``
+    counts the writes (BT.CPP's ``sequence_id``, read by WasEntryUpdated and
+    SkipUnlessUpdated). Writers call :meth:`write` (or bump ``version`` themselves)."""
 
-    __slots__ = ("key", "value")
+    __slots__ = ("key", "value", "version")
 
     def __init__(self, key: str, value: Any = UNSET) -> None:
         self.key = key
         self.value = value
+        self.version = 0 if value is UNSET else 1
+
+    def write(self, value: Any) -> None:
+        self.value = value
+        self.version += 1
 
     @property
     def is_set(self) -> bool:
@@ -93,7 +100,14 @@ class Blackboard:
         return default if found is None or found.value is UNSET else found.value
 
     def set(self, key: str, value: Any) -> None:
-        self.entry(key).value = value
+        self.entry(key).write(value)
+
+    def unset(self, key: str) -> None:
+        """Remove the value of ``key`` (BT.CPP's ``Blackboard::unset``); the entry stays, so
+        nodes bound to it see it empty."""
+        found = self.find(key)
+        if found is not None:
+            found.value = UNSET
 
     def __getitem__(self, key: str) -> Any:
         found = self.find(key)
@@ -102,7 +116,7 @@ class Blackboard:
         return found.value
 
     def __setitem__(self, key: str, value: Any) -> None:
-        self.entry(key).value = value
+        self.entry(key).write(value)
 
     def __contains__(self, key: object) -> bool:
         if not isinstance(key, str):

@@ -1,9 +1,25 @@
 """Declarations of BehaviorTree.CPP's standard nodes: names, ports (with BT.CPP's defaults
-from each node's ``providedPorts()``), child counts and the classes that run them."""
+from each node's ``providedPorts()``), child counts and the classes that run them.
+
+The list is that of ``BehaviorTreeFactory``'s constructor (``src/bt_factory.cpp``, v4.x
+master) except ManualSelector (interactive, needs a terminal; registered by BT.CPP only when
+built with ncurses). A port that BT.CPP reads only when it is given (Switch cases) defaults to
+None, meaning "no value"."""
 
 from __future__ import annotations
 
-from mdrlbt.bt import decorators, fallbacks, leaves, parallel, sequences, subtree, timing
+from mdrlbt.bt import (
+    branches,
+    decorators,
+    entry_updates,
+    fallbacks,
+    leaves,
+    loops,
+    parallel,
+    sequences,
+    subtree,
+    timing,
+)
 from mdrlbt.bt.registry import (
     _DEFAULT,
     Category,
@@ -16,8 +32,52 @@ from mdrlbt.bt.script_ports import ScriptCode
 from mdrlbt.bt.status import Status
 
 
-def _control(name: str, factory: type, *ports: PortSpec, description: str) -> NodeType:
-    return NodeType(name, Category.CONTROL, ports, 1, None, factory, description)
+def _control(
+    name: str,
+    factory: type,
+    *ports: PortSpec,
+    description: str,
+    children: tuple[int, int | None] = (1, None),
+) -> NodeType:
+    low, high = children
+    return NodeType(name, Category.CONTROL, ports, low, high, factory, description)
+
+
+def _switch(cases: int) -> NodeType:
+    ports = [PortSpec("variable", str, default=None, description="The value to match.")]
+    ports += [
+        PortSpec(f"case_{i}", str, default=None, description=f"Value that selects child {i}.")
+        for i in range(1, cases + 1)
+    ]
+    return _control(
+        f"Switch{cases}",
+        branches.Switch,
+        *ports,
+        description=f"Ticks the child whose case equals variable; child {cases + 1} otherwise.",
+        children=(cases + 1, cases + 1),
+    )
+
+
+def _loop(name: str, factory: type, element: str) -> NodeType:
+    return _decorator(
+        name,
+        factory,
+        PortSpec(
+            "queue", str, Direction.INOUT, description=f"{element} values, 'a;b;c' or {{key}}."
+        ),
+        PortSpec(
+            "if_empty",
+            Status,
+            default=Status.SUCCESS,
+            description="Status to return if the queue is empty: SUCCESS, FAILURE, SKIPPED.",
+        ),
+        PortSpec("value", object, Direction.OUTPUT, default=None, description="Current element."),
+        description="Ticks the child once per element of a queue.",
+    )
+
+
+def _entry_port() -> PortSpec:
+    return PortSpec("entry", object, description="The entry to watch, {key} or key.")
 
 
 def _decorator(name: str, factory: type, *ports: PortSpec, description: str) -> NodeType:
@@ -34,6 +94,11 @@ def _leaf(
 BUILTIN_TYPES: tuple[NodeType, ...] = (
     _control("Sequence", sequences.Sequence, description="Children in order until one fails."),
     _control(
+        "AsyncSequence",
+        sequences.AsyncSequence,
+        description="A Sequence that yields after each child that succeeded at once.",
+    ),
+    _control(
         "SequenceWithMemory",
         sequences.SequenceWithMemory,
         description="A Sequence that resumes at the failed child.",
@@ -44,6 +109,11 @@ BUILTIN_TYPES: tuple[NodeType, ...] = (
         description="A Sequence that re-checks earlier children every tick.",
     ),
     _control("Fallback", fallbacks.Fallback, description="Children in order until one succeeds."),
+    _control(
+        "AsyncFallback",
+        fallbacks.AsyncFallback,
+        description="A Fallback that yields after each child that failed at once.",
+    ),
     _control(
         "ReactiveFallback",
         fallbacks.ReactiveFallback,
@@ -62,6 +132,31 @@ BUILTIN_TYPES: tuple[NodeType, ...] = (
         PortSpec("max_failures", int, default=1, description="Failures that make it fail."),
         description="All children until every one completed.",
     ),
+    _control(
+        "IfThenElse",
+        branches.IfThenElse,
+        description="If child 1 succeeds tick child 2, else child 3 (or FAILURE).",
+        children=(2, 3),
+    ),
+    _control(
+        "WhileDoElse",
+        branches.WhileDoElse,
+        description="Every tick: child 1 decides between child 2 and child 3.",
+        children=(2, 3),
+    ),
+    _control(
+        "TryCatch",
+        branches.TryCatch,
+        PortSpec(
+            "catch_on_halt",
+            bool,
+            default=False,
+            description="Tick the catch child when halted during the try block.",
+        ),
+        description="The first children as a Sequence; if one fails, the last child.",
+        children=(2, None),
+    ),
+    *(_switch(cases) for cases in range(2, 7)),
     _decorator("Inverter", decorators.Inverter, description="SUCCESS <-> FAILURE."),
     _decorator("ForceSuccess", decorators.ForceSuccess, description="Completed -> SUCCESS."),
     _decorator("ForceFailure", decorators.ForceFailure, description="Completed -> FAILURE."),
@@ -106,6 +201,35 @@ BUILTIN_TYPES: tuple[NodeType, ...] = (
         timing.Delay,
         PortSpec("delay_msec", int, description="Milliseconds to wait."),
         description="Waits, then ticks the child.",
+    ),
+    _loop("LoopInt", loops.LoopInt, "Integer"),
+    _loop("LoopBool", loops.LoopBool, "Boolean"),
+    _loop("LoopDouble", loops.LoopDouble, "Number"),
+    _loop("LoopString", loops.LoopString, "Text"),
+    _decorator(
+        "SkipUnlessUpdated",
+        entry_updates.SkipUnlessUpdated,
+        _entry_port(),
+        description="Ticks the child only if the entry was written since the last check.",
+    ),
+    _decorator(
+        "WaitValueUpdate",
+        entry_updates.WaitValueUpdate,
+        _entry_port(),
+        description="RUNNING until the entry is written, then ticks the child.",
+    ),
+    _leaf(
+        "WasEntryUpdated",
+        entry_updates.WasEntryUpdated,
+        _entry_port(),
+        description="SUCCESS if the entry was written since the last check.",
+        condition=True,
+    ),
+    _leaf(
+        "UnsetBlackboard",
+        leaves.UnsetBlackboard,
+        PortSpec("key", str, description="Key of the entry to remove."),
+        description="Removes a blackboard entry's value.",
     ),
     _leaf("AlwaysSuccess", leaves.AlwaysSuccess, description="Returns SUCCESS."),
     _leaf("AlwaysFailure", leaves.AlwaysFailure, description="Returns FAILURE."),

@@ -1,6 +1,16 @@
 """Decorators without timers, as BehaviorTree.CPP v4 ticks them (``src/decorators/*.cpp``,
 ``include/behaviortree_cpp/decorators/*.h``). Each resets its child when the child
-completes; a SKIPPED child makes the decorator return SKIPPED.
+completes. A SKIPPED child makes the decorator return SKIPPED (KeepRunningUntilFailure
+returns RUNNING, as BT.CPP's ``return status()``); the decorator keeps the RUNNING status it
+set before ticking the child, as in BT.CPP.
+
+RetryUntilSuccessful and Repeat tick a child that completed at once again on the next tick,
+not in the same one: they return RUNNING and ask the tree for a wake-up, so
+``Tree.tick_once`` ticks the whole tree again at once (BT.CPP's ``emitWakeUpSignal``).
+
+One deliberate deviation: a Precondition that is halted while its child runs checks its
+``if`` again on the next tick (BT.CPP keeps ``_children_running`` across a halt, so a halted
+Precondition would tick its child without checking the condition).
 """
 
 from __future__ import annotations
@@ -22,7 +32,8 @@ class Inverter(DecoratorNode):
             status = FAILURE if status is SUCCESS else SUCCESS
         elif status is IDLE:
             raise child_returned_idle(self)  # type: ignore[arg-type]
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
 
@@ -36,7 +47,8 @@ class ForceSuccess(DecoratorNode):
         if status is SUCCESS or status is FAILURE:
             self.reset_child()
             status = self.forced
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
 
@@ -59,15 +71,11 @@ class KeepRunningUntilFailure(DecoratorNode):
             return FAILURE
         if status is SUCCESS:
             self.reset_child()
-            return RUNNING
-        if status is SKIPPED:
-            self.status = IDLE
-        return status
+        return RUNNING
 
 
 class RetryUntilSuccessful(DecoratorNode):
-    """Ticks the child again after each FAILURE, up to ``num_attempts`` (-1: forever), in the
-    same tick while the child completes synchronously."""
+    """Ticks the child again after each FAILURE, up to ``num_attempts`` (-1: forever)."""
 
     __slots__ = ("_attempts_port", "_tries")
 
@@ -77,9 +85,11 @@ class RetryUntilSuccessful(DecoratorNode):
 
     def execute_tick(self) -> Status:
         attempts = self._attempts_port.get()
+        again = self._tries < attempts or attempts == -1
         self.status = RUNNING
         child = self.child
-        while self._tries < attempts or attempts == -1:
+        while again:
+            previous = child.status
             status = child.execute_tick()
             if status is SUCCESS:
                 self._tries = 0
@@ -89,12 +99,15 @@ class RetryUntilSuccessful(DecoratorNode):
             if status is FAILURE:
                 self._tries += 1
                 attempts = self._attempts_port.get()
+                again = self._tries < attempts or attempts == -1
                 self.reset_child()
+                if previous is IDLE and again:
+                    self.tree.emit_wake_up()
+                    return RUNNING
             elif status is RUNNING:
                 return RUNNING
             elif status is SKIPPED:
                 self.reset_child()
-                self.status = IDLE
                 return SKIPPED
             else:
                 raise child_returned_idle(self)  # type: ignore[arg-type]
@@ -119,13 +132,19 @@ class Repeat(DecoratorNode):
 
     def execute_tick(self) -> Status:
         cycles = self._cycles_port.get()
+        again = self._count < cycles or cycles == -1
         self.status = RUNNING
         child = self.child
-        while self._count < cycles or cycles == -1:
+        while again:
+            previous = child.status
             status = child.execute_tick()
             if status is SUCCESS:
                 self._count += 1
+                again = self._count < cycles or cycles == -1
                 self.reset_child()
+                if previous is IDLE and again:
+                    self.tree.emit_wake_up()
+                    return RUNNING
             elif status is FAILURE:
                 self._count = 0
                 self.reset_child()
@@ -135,7 +154,6 @@ class Repeat(DecoratorNode):
                 return RUNNING
             elif status is SKIPPED:
                 self.reset_child()  # the count is kept, as BT.CPP does
-                self.status = IDLE
                 return SKIPPED
             else:
                 raise child_returned_idle(self)  # type: ignore[arg-type]
@@ -171,7 +189,8 @@ class RunOnce(DecoratorNode):
             self._done = True
             self._result = status
             self.reset_child()
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
 
@@ -189,14 +208,16 @@ class Precondition(DecoratorNode):
     def execute_tick(self) -> Status:
         otherwise = self._else_port.get()
         if not self._child_running and not self._condition.holds():
-            self.status = IDLE if otherwise is SKIPPED else otherwise
+            if otherwise is not SKIPPED:
+                self.status = otherwise
             return otherwise
         self._child_running = True
         status = self.child.execute_tick()
         if status is SUCCESS or status is FAILURE:
             self.reset_child()
             self._child_running = False
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
     def halt(self) -> None:

@@ -1,6 +1,7 @@
-"""Fallback and ReactiveFallback, as BehaviorTree.CPP v4 ticks them
+"""Fallback, AsyncFallback and ReactiveFallback, as BehaviorTree.CPP v4 ticks them
 (``src/controls/fallback_node.cpp``, ``reactive_fallback.cpp``): the mirror images of
-Sequence and ReactiveSequence, with SUCCESS and FAILURE swapped.
+Sequence, AsyncSequence and ReactiveSequence, with SUCCESS and FAILURE swapped (see
+:mod:`mdrlbt.bt.sequences` for SKIPPED children and wake-ups).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ class Fallback(ControlNode):
     """Ticks children in order until one succeeds; resumes at the RUNNING child."""
 
     __slots__ = ("_index", "_skipped")
+    asynchronous = False
 
     def setup(self) -> None:
         self._index = 0
@@ -25,28 +27,31 @@ class Fallback(ControlNode):
         if self.status is IDLE:
             self._skipped = 0
         self.status = RUNNING
-        index = self._index
-        while index < count:
-            status = children[index].execute_tick()
+        while self._index < count:
+            child = children[self._index]
+            previous = child.status
+            status = child.execute_tick()
             if status is RUNNING:
-                self._index = index
                 return RUNNING
             if status is SUCCESS:
                 self.halt_children(0)
                 self._index = 0
                 self.status = SUCCESS
                 return SUCCESS
-            if status is SKIPPED:
+            self._index += 1
+            if status is FAILURE:
+                if self.asynchronous and previous is IDLE and self._index < count:
+                    self.tree.emit_wake_up()
+                    return RUNNING
+            elif status is SKIPPED:
                 self._skipped += 1
-            elif status is not FAILURE:
+            else:
                 raise child_returned_idle(self)
-            index += 1
         all_skipped = self._skipped == count
         self.halt_children(0)
         self._index = 0
         self._skipped = 0
         if all_skipped:
-            self.status = IDLE
             return SKIPPED
         self.status = FAILURE
         return FAILURE
@@ -57,18 +62,20 @@ class Fallback(ControlNode):
         ControlNode.halt(self)
 
 
+class AsyncFallback(Fallback):
+    """A Fallback that yields (RUNNING plus a wake-up) after each child that failed at once."""
+
+    __slots__ = ()
+    asynchronous = True
+
+
 class ReactiveFallback(ControlNode):
     """Restarts from the first child on every tick; a RUNNING child halts all the others,
     and a success of any child resets them all."""
 
-    __slots__ = ("_running_child",)
-
-    def setup(self) -> None:
-        self._running_child = -1
+    __slots__ = ()
 
     def execute_tick(self) -> Status:
-        if self.status is IDLE:
-            self._running_child = -1
         self.status = RUNNING
         all_skipped = True
         children = self.children
@@ -80,8 +87,6 @@ class ReactiveFallback(ControlNode):
                         if other.status is RUNNING:
                             other.halt()
                         other.status = IDLE
-                if self._running_child == -1:
-                    self._running_child = index
                 return RUNNING
             if status is SUCCESS:
                 self.halt_children(0)
@@ -95,11 +100,6 @@ class ReactiveFallback(ControlNode):
                 raise child_returned_idle(self)
         self.halt_children(0)
         if all_skipped:
-            self.status = IDLE
             return SKIPPED
         self.status = FAILURE
         return FAILURE
-
-    def halt(self) -> None:
-        self._running_child = -1
-        ControlNode.halt(self)

@@ -1,6 +1,6 @@
-"""Built-in leaves: AlwaysSuccess, AlwaysFailure, SetBlackboard, Script, ScriptCondition
-(BT.CPP ``actions/always_*.h``, ``set_blackboard_node.h``, ``script_node.h``,
-``script_condition.h``)."""
+"""Built-in leaves: AlwaysSuccess, AlwaysFailure, SetBlackboard, UnsetBlackboard, Script,
+ScriptCondition (BT.CPP ``actions/always_*.h``, ``set_blackboard_node.h``,
+``unset_blackboard_node.h``, ``script_node.h``, ``script_condition.h``)."""
 
 from __future__ import annotations
 
@@ -69,3 +69,16 @@ class ScriptConditionNode(ConditionNode):
 
     def tick(self) -> Status:
         return SUCCESS if self._code.holds() else FAILURE
+
+
+class UnsetBlackboard(ActionNode):
+    """Removes the value of the entry named by ``key`` and returns SUCCESS."""
+
+    __slots__ = ("_key",)
+
+    def setup(self) -> None:
+        self._key = self.ports["key"]
+
+    def tick(self) -> Status:
+        self.blackboard.unset(str(self._key.get()))
+        return SUCCESS

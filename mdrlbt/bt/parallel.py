@@ -6,6 +6,7 @@ children succeeded and fails once ``failure_count`` children failed (or success 
 impossible); then it halts the children still RUNNING. A negative count means
 ``children + 1 + count`` (``-1`` = all children). Defaults: ``success_count=-1``,
 ``failure_count=1``. With a negative ``success_count``, skipped children count as successes.
+When every child was skipped it returns SKIPPED (and stays RUNNING, as BT.CPP).
 
 ParallelAll ticks every child until all completed, then fails if at least ``max_failures``
 failed (negative: ``children + 1 + max_failures``), else succeeds.
@@ -16,7 +17,7 @@ from __future__ import annotations
 from mdrlbt.bt.errors import TickError
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.sequences import child_returned_idle
-from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.bt.status import FAILURE, RUNNING, SKIPPED, SUCCESS, Status
 
 
 def resolve_count(count: int, children: int) -> int:
@@ -80,7 +81,6 @@ class Parallel(ControlNode):
             if count - self._failures < required_success or self._failures == required_failure:
                 return self._finish(FAILURE)
         if skipped == count:
-            self.status = IDLE
             return SKIPPED
         return RUNNING
 
@@ -139,7 +139,6 @@ class ParallelAll(ControlNode):
             elif status is not RUNNING:
                 raise child_returned_idle(self)
         if skipped == count:
-            self.status = IDLE
             return SKIPPED
         if skipped + self._done >= count:
             self.halt_children(0)

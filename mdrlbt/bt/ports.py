@@ -170,7 +170,9 @@ class EntryOutput:
         return self.entry.value
 
     def set(self, value: Any) -> None:
-        self.entry.value = value
+        entry = self.entry
+        entry.value = value
+        entry.version += 1
 
     def __repr__(self) -> str:
         return f"EntryOutput({self.entry.key!r})"

@@ -1,10 +1,19 @@
-"""Sequence, ReactiveSequence and SequenceWithMemory, as BehaviorTree.CPP v4 ticks them
-(``src/controls/sequence_node.cpp``, ``reactive_sequence.cpp``,
-``sequence_with_memory_node.cpp``).
+"""Sequence, AsyncSequence, SequenceWithMemory and ReactiveSequence, as BehaviorTree.CPP v4
+ticks them (``src/controls/sequence_node.cpp``, ``sequence_with_memory_node.cpp``,
+``reactive_sequence.cpp``).
 
 A child returning SKIPPED is passed over; when every child was skipped the node returns
-SKIPPED. A node that returns SKIPPED stays IDLE (BT.CPP leaves it RUNNING by accident of
-``setStatus(RUNNING)`` before the loop; its parent resets it anyway).
+SKIPPED. As in BT.CPP, such a node keeps the RUNNING status it set at the start of its tick
+(``TreeNode::executeTick`` stores every status but SKIPPED), so its parent halts it when it
+resets its children.
+
+AsyncSequence and SequenceWithMemory return RUNNING after a child that was IDLE succeeded
+(unless it was the last one) and ask the tree for a wake-up, so ``Tree.tick_once`` ticks
+the tree again at once: the tree stays interruptible between children.
+
+ReactiveSequence ignores BT.CPP's ``throw_if_multiple_running`` switch (off by default in
+v4, set through ``ReactiveSequence::EnableException``): two children RUNNING in turn are
+allowed, the earlier one is halted.
 """
 
 from __future__ import annotations
@@ -22,6 +31,7 @@ class Sequence(ControlNode):
     """Ticks children in order; resumes at the RUNNING child; FAILURE resets it to the first."""
 
     __slots__ = ("_index", "_skipped")
+    asynchronous = False
 
     def setup(self) -> None:
         self._index = 0
@@ -33,28 +43,31 @@ class Sequence(ControlNode):
         if self.status is IDLE:
             self._skipped = 0
         self.status = RUNNING
-        index = self._index
-        while index < count:
-            status = children[index].execute_tick()
+        while self._index < count:
+            child = children[self._index]
+            previous = child.status
+            status = child.execute_tick()
             if status is RUNNING:
-                self._index = index
                 return RUNNING
             if status is FAILURE:
                 self.halt_children(0)
                 self._index = 0
                 self.status = FAILURE
                 return FAILURE
-            if status is SKIPPED:
+            self._index += 1
+            if status is SUCCESS:
+                if self.asynchronous and previous is IDLE and self._index < count:
+                    self.tree.emit_wake_up()
+                    return RUNNING
+            elif status is SKIPPED:
                 self._skipped += 1
-            elif status is not SUCCESS:
+            else:
                 raise child_returned_idle(self)
-            index += 1
         all_skipped = self._skipped == count
         self.halt_children(0)
         self._index = 0
         self._skipped = 0
         if all_skipped:
-            self.status = IDLE
             return SKIPPED
         self.status = SUCCESS
         return SUCCESS
@@ -65,9 +78,16 @@ class Sequence(ControlNode):
         ControlNode.halt(self)
 
 
+class AsyncSequence(Sequence):
+    """A Sequence that yields (RUNNING plus a wake-up) after each child that succeeded at once."""
+
+    __slots__ = ()
+    asynchronous = True
+
+
 class SequenceWithMemory(ControlNode):
     """Like Sequence, but a FAILURE does not reset the index: the next tick resumes at the
-    child that failed (halting it and the later ones first)."""
+    child that failed (halting it and the later ones first). A halt keeps the index too."""
 
     __slots__ = ("_index", "_skipped")
 
@@ -81,28 +101,30 @@ class SequenceWithMemory(ControlNode):
         if self.status is IDLE:
             self._skipped = 0
         self.status = RUNNING
-        index = self._index
-        while index < count:
-            status = children[index].execute_tick()
+        while self._index < count:
+            child = children[self._index]
+            previous = child.status
+            status = child.execute_tick()
             if status is RUNNING:
-                self._index = index
                 return RUNNING
             if status is FAILURE:
-                self._index = index
-                self.halt_children(index)
+                self.halt_children(self._index)
                 self.status = FAILURE
                 return FAILURE
-            if status is SKIPPED:
+            self._index += 1
+            if status is SUCCESS:
+                if previous is IDLE and self._index < count:
+                    self.tree.emit_wake_up()
+                    return RUNNING
+            elif status is SKIPPED:
                 self._skipped += 1
-            elif status is not SUCCESS:
+            else:
                 raise child_returned_idle(self)
-            index += 1
         all_skipped = self._skipped == count
         self.halt_children(0)
         self._index = 0
         self._skipped = 0
         if all_skipped:
-            self.status = IDLE
             return SKIPPED
         self.status = SUCCESS
         return SUCCESS
@@ -111,16 +133,11 @@ class SequenceWithMemory(ControlNode):
 class ReactiveSequence(ControlNode):
     """Restarts from the first child on every tick. When a child is RUNNING every other child
     is halted (so a RUNNING later child is halted when an earlier one becomes RUNNING, and
-    all are reset when one fails)."""
+    all are reset when one fails); a SKIPPED child is reset so it can be skipped again."""
 
-    __slots__ = ("_running_child",)
-
-    def setup(self) -> None:
-        self._running_child = -1
+    __slots__ = ()
 
     def execute_tick(self) -> Status:
-        if self.status is IDLE:
-            self._running_child = -1
         self.status = RUNNING
         all_skipped = True
         children = self.children
@@ -132,8 +149,6 @@ class ReactiveSequence(ControlNode):
                         if other.status is RUNNING:
                             other.halt()
                         other.status = IDLE
-                if self._running_child == -1:
-                    self._running_child = index
                 return RUNNING
             if status is FAILURE:
                 self.halt_children(0)
@@ -147,11 +162,6 @@ class ReactiveSequence(ControlNode):
                 raise child_returned_idle(self)
         self.halt_children(0)
         if all_skipped:
-            self.status = IDLE
             return SKIPPED
         self.status = SUCCESS
         return SUCCESS
-
-    def halt(self) -> None:
-        self._running_child = -1
-        ControlNode.halt(self)

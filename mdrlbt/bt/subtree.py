@@ -18,5 +18,6 @@ class SubTreeNode(DecoratorNode):
         status = self.child.execute_tick()
         if status is SUCCESS or status is FAILURE:
             self.reset_child()
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status

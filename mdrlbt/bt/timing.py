@@ -2,8 +2,13 @@
 ``delay_node.cpp``, ``sleep_node.cpp``).
 
 BT.CPP runs timers on a thread; here time is read from the tree's clock
-(``self.tree.clock()``, seconds) on each tick, so simulated time drives them and a run is
-reproducible. A deadline counts as reached when ``clock() - start >= msec / 1000``.
+(``self.tree.clock()``, seconds, see :mod:`mdrlbt.bt.clock`) on each tick, so simulated time
+drives them and a run is reproducible. A deadline counts as reached when
+``clock() - start >= msec / 1000``. A timer fires between ticks, never during the tick that
+starts it: BT.CPP's timer thread cannot run before the starting tick checks it, so a Delay
+of 0 ms returns RUNNING on its first tick and ticks its child on the next, as in BT.CPP. The
+wake-up BT.CPP's timers emit (ticking the tree again as soon as they fire) has no
+counterpart: the next tick comes when the caller ticks.
 """
 
 from __future__ import annotations
@@ -39,7 +44,8 @@ class Timeout(DecoratorNode):
         if status is SUCCESS or status is FAILURE:
             self._started = False
             self.reset_child()
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
     def halt(self) -> None:
@@ -48,8 +54,8 @@ class Timeout(DecoratorNode):
 
 
 class Delay(DecoratorNode):
-    """Returns RUNNING for ``delay_msec``, then ticks the child (from the tick on which the
-    delay has elapsed) until it completes."""
+    """Returns RUNNING on its first tick and until ``delay_msec`` have passed, then ticks the
+    child (from the tick on which the delay has elapsed) until it completes."""
 
     __slots__ = ("_msec_port", "_started", "_deadline")
 
@@ -64,13 +70,15 @@ class Delay(DecoratorNode):
             self._started = True
             self.status = RUNNING
             self._deadline = clock() + self._msec_port.get() / 1000.0
+            return RUNNING
         if clock() < self._deadline:
             return RUNNING
         status = self.child.execute_tick()
         if status is SUCCESS or status is FAILURE:
             self._started = False
             self.reset_child()
-        self.status = IDLE if status is SKIPPED else status
+        if status is not SKIPPED:
+            self.status = status
         return status
 
     def halt(self) -> None:

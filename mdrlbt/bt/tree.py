@@ -3,7 +3,15 @@
 ``Blueprint.instantiate()`` (``mdrlbt.compiler``) builds these; every node reaches its tree
 as ``node.tree``. ``clock`` is a zero-argument callable returning seconds; Timeout, Delay and
 Sleep read it. The default is ``time.monotonic`` (wall time, as BehaviorTree.CPP); a
-scenario passes its simulated time, tests pass a manual clock.
+scenario passes its simulated time, tests and ``mdrlbt tick --period-ms`` pass a
+:class:`~mdrlbt.bt.clock.ManualClock`.
+
+Ticking follows BehaviorTree.CPP's ``Tree::tickRoot``: when the root completes (SUCCESS or
+FAILURE) its status is reset to IDLE, so its preconditions are checked again on the next
+tick. A node that finished a child synchronously and wants the tree ticked again at once
+(RetryUntilSuccessful, Repeat, SequenceWithMemory, AsyncSequence, AsyncFallback) calls
+``tree.emit_wake_up()`` and returns RUNNING: :meth:`Tree.tick_once` then ticks the root again
+in the same call (BT.CPP's ``tickOnce``), :meth:`Tree.tick_exactly_once` does not.
 
 Ticking is recursive (a parent calls its child), so a very deep tree needs a deep Python
 stack: ``Tree`` raises ``sys.getrecursionlimit()`` to fit its depth when built (Python 3.11+
@@ -13,16 +21,16 @@ runs Python-to-Python calls without using the C stack, so this is safe for deep 
 from __future__ import annotations
 
 import sys
-import time
-from collections.abc import Callable
 from typing import Any
 
 from mdrlbt.bt.blackboard import Blackboard
+from mdrlbt.bt.clock import Clock, ManualClock, wall_clock
 from mdrlbt.bt.node import TreeNode
 from mdrlbt.bt.render import render_tree
-from mdrlbt.bt.status import IDLE, RUNNING, Status
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 
-Clock = Callable[[], float]
+__all__ = ["Clock", "ManualClock", "Tree", "ensure_stack_for_depth"]
+
 _FRAMES_PER_LEVEL = 4
 _SPARE_FRAMES = 2000
 
@@ -34,25 +42,10 @@ def ensure_stack_for_depth(depth: int) -> None:
         sys.setrecursionlimit(needed)
 
 
-class ManualClock:
-    """A clock a test or a simulation advances by hand: ``clock.advance(0.5)``."""
-
-    __slots__ = ("now",)
-
-    def __init__(self, start: float = 0.0) -> None:
-        self.now = start
-
-    def __call__(self) -> float:
-        return self.now
-
-    def advance(self, seconds: float) -> None:
-        self.now += seconds
-
-
 class Tree:
     """An executable tree; see the module docstring."""
 
-    __slots__ = ("root", "nodes", "blackboard", "context", "clock", "name", "depth")
+    __slots__ = ("root", "nodes", "blackboard", "context", "clock", "name", "depth", "woken")
 
     def __init__(
         self,
@@ -63,21 +56,45 @@ class Tree:
     ) -> None:
         self.blackboard = blackboard
         self.context = context
-        self.clock: Clock = clock if clock is not None else time.monotonic
+        self.clock: Clock = clock if clock is not None else wall_clock
         self.name = name
         self.root: TreeNode = None  # type: ignore[assignment]  # set by instantiate()
         self.nodes: list[TreeNode] = []
         self.depth = 0
+        self.woken = False
+
+    def emit_wake_up(self) -> None:
+        """Ask for the root to be ticked again at once (BT.CPP's ``emitWakeUpSignal``)."""
+        self.woken = True
+
+    def _take_wake_up(self) -> bool:
+        woken, self.woken = self.woken, False
+        return woken
+
+    def _finish(self, status: Status) -> Status:
+        if status is SUCCESS or status is FAILURE:
+            self.root.status = IDLE
+        return status
+
+    def tick_exactly_once(self) -> Status:
+        """Tick the root exactly once (BT.CPP's ``tickExactlyOnce``)."""
+        return self._finish(self.root.execute_tick())
 
     def tick_once(self) -> Status:
-        """Tick the root once and return its status."""
-        return self.root.execute_tick()
+        """Tick the root, and again at once while it is RUNNING after a node asked for a
+        wake-up (BT.CPP's ``tickOnce``)."""
+        root = self.root
+        status = root.execute_tick()
+        while status is RUNNING and self._take_wake_up():
+            status = root.execute_tick()
+        return self._finish(status)
 
     def tick_while_running(self, max_ticks: int) -> Status:
-        """Tick until the root is not RUNNING or ``max_ticks`` ticks were made."""
+        """:meth:`tick_once` until the root is not RUNNING or ``max_ticks`` ticks were made
+        (BT.CPP's ``tickWhileRunning``, with the number of ticks bounded)."""
         status = RUNNING
         for _ in range(max_ticks):
-            status = self.root.execute_tick()
+            status = self.tick_once()
             if status is not RUNNING:
                 break
         return status

@@ -128,6 +128,6 @@ def _make_blackboards(scopes: tuple[ScopePlan, ...], root: Blackboard) -> list[B
         for key, parent_key in scope.remaps:
             child.remap(key, parent.entry(parent_key))
         for key, text in scope.literals:
-            child.entry(key).value = text
+            child.entry(key).write(text)
         made.append(child)
     return made

@@ -32,7 +32,14 @@ def _port_plans(node: NodeDoc, node_type: NodeType) -> tuple[PortPlan, ...]:
         key = blackboard_key(text) if text is not None else None
         if key == "=":
             key = spec.name
-        if spec.direction != Direction.INPUT:
+        literal_inout = (
+            spec.direction == Direction.INOUT
+            and key is None
+            and text is not None
+            and spec.type is not object
+        )
+        if spec.direction != Direction.INPUT and not literal_inout:
+            # an output given as a plain name is that entry's key
             plans.append(PortPlan(spec.name, OUTPUT, key=key or text or spec.name))
         elif key is not None:
             plans.append(PortPlan(spec.name, INPUT, key=key, value_type=spec.type))

@@ -125,14 +125,15 @@ def test_ticks(title: str, root, expected: list[tuple[str, list[str]]]) -> None:
     assert log == expected
 
 
-def test_children_reset_to_idle_after_completion() -> None:
+def test_children_and_root_reset_to_idle_after_completion() -> None:
+    """BT.CPP's ``Tree::tickRoot`` resets a completed root, its parent resets every child."""
     root = node("Sequence", leaf("a", "S"), node("Fallback", leaf("b", "F"), leaf("c", "S")))
     log, drawing = run_ticks(document(root), 1)
     print(drawing)
     assert log == [("SUCCESS", ["a:S", "b:F", "c:S"])]
     assert drawing == "\n".join(
         [
-            "[-] Sequence [SUCCESS]",
+            "[-] Sequence",
             "    --> Scripted 'a'",
             "    [-] Fallback",
             "        --> Scripted 'b'",

@@ -226,6 +226,7 @@ class _Compiler:
             else:
                 value = _arithmetic(operator[0], old, value)
             entry.value = value
+            entry.version += 1
             return value
 
         return run
