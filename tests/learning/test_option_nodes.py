@@ -40,15 +40,34 @@ def walks() -> list[Spec]:
     return [Spec(WalkTo, {"job": job}) for job in range(3)]
 
 
-@pytest.mark.parametrize("mode", ["step", "order"])
-def test_option_node_learns_the_cheapest_child_order(mode: str) -> None:
+SAC_PLANNER = settings(
+    "sac",
+    batch_size=64,
+    buffer_size=5000,
+    learning_rate=3e-3,
+    steps_per_update=4,
+    buffer_init_steps=64,
+)
+
+
+@pytest.mark.parametrize(
+    ("brain", "mode", "budget"),
+    [(PLANNER, "step", 500), (PLANNER, "order", 500), (SAC_PLANNER, "step", 400)],
+    ids=["ppo-step", "ppo-order", "sac-step"],
+)
+def test_option_node_learns_the_cheapest_child_order(brain, mode: str, budget: int) -> None:  # noqa: ANN001
     world = LineWorld(16, JOBS)
-    run = planner_session(world, LearningSequence, mode, walks(), seed=3)
-    for _ in range(700):
+    run = planner_session(world, LearningSequence, mode, walks(), seed=3, brain_settings=brain)
+    for _ in range(budget):
+        run.runner.step()
+    planner = run.brains["planner"]
+    planner.learning, planner.deterministic = False, True
+    trained = len(world.completed_orders) + 16  # episodes begun before the switch end first
+    for _ in range(40):
         run.runner.step()
     print(run.trees[0])
-    late = Counter(world.completed_orders[-100:])
-    assert late.most_common(1)[0] == (CHEAPEST, pytest.approx(100, abs=10))
+    greedy = Counter(world.completed_orders[trained:])
+    assert list(greedy) == [CHEAPEST]
 
 
 @pytest.mark.parametrize("mode", ["step", "order"])

@@ -1,0 +1,56 @@
+"""A ``Learn`` node learns to reach a target in a reduced MuJoCo arena within a fixed budget."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from mdrlbt.sim.world import SCENARIOS_DIR
+from mdrlbt.training import Progress, load_trained, train
+
+TASK = """\
+scenario: small_arena
+scene: scene.xml
+substeps: 5
+time_limit: 8.0
+placement: {x: [-2.5, 2.5], y: [-2.5, 2.5], min_agent_distance: 2.0}
+objects:
+  victim: {tag: victim, radius: 0.4, reach_radius: 0.8}
+  fire: {tag: fire, radius: 0.4, placement: fixed}
+  criminal: {tag: criminal, radius: 0.4, placement: fixed}
+tasks:
+  save_victim: {reach: victim}
+rays: {rays_per_direction: 1, detectable_tags: [wall, victim]}
+"""
+TREE = """\
+mdrlbt: 1
+name: reach-small
+scenario: {scenario}
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters:
+      {{batch_size: 256, buffer_size: 1024, learning_rate: 1.0e-3, num_epoch: 4, beta: 0.01}}
+    network_settings: {{hidden_units: 32, num_layers: 2}}
+root:
+  Learn: {{brain: navigator, goal: reach, target: victim, success_reward: 1.0,
+          step_penalty: -0.01}}
+"""
+
+
+def test_learn_node_reaches_the_victim_in_a_small_arena(tmp_path: Path) -> None:
+    scenario = tmp_path / "small_arena"
+    scenario.mkdir()
+    shutil.copyfile(SCENARIOS_DIR / "fire_rescue_1" / "scene.xml", scenario / "scene.xml")
+    (scenario / "task.yaml").write_text(TASK)
+    tree = tmp_path / "reach.yaml"
+    tree.write_text(TREE.format(scenario=scenario))
+    rows: list[Progress] = []
+    train(tree, 36_000, tmp_path / "run", seed=0, n_envs=16, log_every=4000, progress=rows.append)
+    print([(row.steps, row.score_mean) for row in rows])
+    assert rows[0].score_mean < 50.0
+    assert rows[-1].score_mean >= 90.0
+    greedy = load_trained(tmp_path / "run").evaluate(32, n_envs=16, seed=1)
+    assert greedy.succeeded.mean() >= 0.9
