@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import csv
+import os
 import re
+import signal
 from pathlib import Path
 
 import pytest
@@ -131,3 +133,44 @@ def test_unknown_goal_target_is_reported_at_its_place(tmp_path: Path) -> None:
         f"{path}:22:48: error: Learn: goal 'reach': no task reaches 'fyre' "
         "(valid: criminal, fire, victim)"
     )
+
+
+def test_ctrl_c_stops_between_steps_with_a_checkpoint(tree: Path, tmp_path: Path) -> None:
+    def interrupt(progress: object) -> None:
+        os.kill(os.getpid(), signal.SIGINT)
+
+    result = train(tree, 4000, tmp_path / "run", progress=interrupt, **RUN)
+    assert result.interrupted
+    assert result.steps == 200  # the first log row, where the interrupt arrived
+    assert result.checkpoint == latest_checkpoint(tmp_path / "run")
+    resumed = train(None, 400, tmp_path / "run", resume=True)
+    assert (resumed.steps, resumed.interrupted) == (400, False)
+
+
+FROZEN_NAVIGATOR = """\
+    init_from: {source}
+    frozen: true
+"""
+
+
+def test_init_from_a_run_and_frozen_keeps_the_pretrained_weights(
+    tree: Path, tmp_path: Path
+) -> None:
+    pretrained = train(tree, 400, tmp_path / "pre", **RUN)
+    text = TREE.replace(
+        "    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}\n",
+        "    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}\n"
+        + FROZEN_NAVIGATOR.format(source=tmp_path / "pre"),
+    )
+    option_pre = tmp_path / "option_pre.yaml"
+    option_pre.write_text(text)
+    result = train(option_pre, 400, tmp_path / "option", **RUN)
+    before = read_checkpoint(pretrained.checkpoint)["brains"]
+    after = read_checkpoint(result.checkpoint)["brains"]
+    weights = before["navigator"]["modules"]["network"]
+    assert all(
+        torch.equal(value, after["navigator"]["modules"]["network"][key])
+        for key, value in weights.items()
+    )
+    assert after["navigator"]["counters"]["updates"] == 0.0
+    assert after["planner"]["counters"]["updates"] > 0.0
