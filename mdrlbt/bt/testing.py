@@ -148,3 +148,46 @@ def run_ticks(
         status = tree.tick_once()
         log.append((status.name, recorder.take()))
     return log, tree.render()
+
+
+def xml_document(xml: str) -> TreeDocument:
+    """A document read from BT.CPP-style XML text (file name ``tree.xml``); raises
+    ``DiagnosticError`` if the XML loader reports an error."""
+    from mdrlbt.dsl.diagnostics import DiagnosticError, Severity
+    from mdrlbt.dsl.source import SourceText
+    from mdrlbt.dsl.xml_loader import load_xml
+
+    doc, diagnostics = load_xml(SourceText(TEST_FILE, xml))
+    errors = [d for d in diagnostics if d.severity == Severity.ERROR]
+    if doc is None or errors:
+        raise DiagnosticError(errors)
+    return doc
+
+
+def run_xml(
+    xml: str,
+    ticks: int,
+    blackboard: dict[str, Any] | None = None,
+    clock_steps: list[float] | None = None,
+    exactly_once: bool = False,
+) -> tuple[list[tuple[str, list[str]]], Any]:
+    """Like :func:`run_ticks` for XML text; returns the log and the tree (to read its
+    blackboard). ``exactly_once`` ticks with ``tick_exactly_once`` instead of ``tick_once``."""
+    from mdrlbt.bt.blackboard import Blackboard
+    from mdrlbt.bt.clock import ManualClock
+    from mdrlbt.compiler import compile_tree
+
+    clock = ManualClock()
+    board = Blackboard()
+    for key, value in (blackboard or {}).items():
+        board[key] = value
+    recorder = Recorder()
+    tree = compile_tree(xml_document(xml), scripted_registry()).instantiate(board, recorder, clock)
+    tick = tree.tick_exactly_once if exactly_once else tree.tick_once
+    log: list[tuple[str, list[str]]] = []
+    for index in range(ticks):
+        if clock_steps is not None:
+            clock.advance(clock_steps[index])
+        status = tick()
+        log.append((status.name, recorder.take()))
+    return log, tree
