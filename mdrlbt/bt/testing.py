@@ -22,6 +22,7 @@ from mdrlbt.dsl.model import Attribute, BrainDoc, NodeDoc, TreeDocument
 
 TEST_FILE = "tree.xml"
 _LETTERS = {"S": SUCCESS, "F": FAILURE, "R": RUNNING, "K": SKIPPED}
+_LETTER_OF = {status: letter for letter, status in _LETTERS.items()}
 
 
 @dataclass
@@ -37,7 +38,8 @@ class Recorder:
 
 class ScriptedLeaf(ActionNode):
     """Returns the statuses of its ``statuses`` port (``S``, ``F``, ``R``, ``K`` for
-    SKIPPED), one per tick, repeating the last; logs ``name:S`` per tick and ``name:halt``."""
+    SKIPPED), one per tick, repeating the last; logs ``name:S`` (the letter of the status)
+    per tick and ``name:halt``."""
 
     __slots__ = ("_plan", "_next")
 
@@ -48,7 +50,7 @@ class ScriptedLeaf(ActionNode):
     def tick(self) -> Status:
         status = self._plan[min(self._next, len(self._plan) - 1)]
         self._next += 1
-        self.tree.context.events.append(f"{self.name}:{status.name[0]}")
+        self.tree.context.events.append(f"{self.name}:{_LETTER_OF[status]}")
         return status
 
     def halt(self) -> None:

@@ -199,7 +199,11 @@ CASES = [
     (
         "gtest_if_then_else IfThenElse condition true: then-branch, condition not re-ticked",
         xml(
-            f"<IfThenElse>{leaf('cond', 'S,F')}{leaf('then', 'R,S')}{leaf('else', 'S')}</IfThenElse>"
+            "<IfThenElse>"
+            + leaf("cond", "S,F")
+            + leaf("then", "R,S")
+            + leaf("else", "S")
+            + "</IfThenElse>"
         ),
         {},
         [("RUNNING", ["cond:S", "then:R"]), ("SUCCESS", ["then:S"])],
@@ -239,7 +243,12 @@ CASES = [
     (
         "AsyncSequence yields after each child that succeeded at once; tick_once re-ticks",
         xml(
-            f"<ReactiveSequence>{leaf('guard', 'S')}<AsyncSequence>{leaf('a', 'S')}{leaf('b', 'S')}</AsyncSequence></ReactiveSequence>"
+            "<ReactiveSequence>"
+            + leaf("guard", "S")
+            + "<AsyncSequence>"
+            + leaf("a", "S")
+            + leaf("b", "S")
+            + "</AsyncSequence></ReactiveSequence>"
         ),
         {},
         [("SUCCESS", ["guard:S", "a:S", "guard:S", "b:S"])],
