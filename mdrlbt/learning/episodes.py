@@ -1,9 +1,10 @@
 """Episodes of every copy: tick the trees, step the world, route rewards, restart finished ones.
 
 One ``EpisodeRunner.step`` is one control step of all copies (DESIGN.md, "Execution with
-learning nodes"): the trees are ticked and every decision answered (``ControlLoop``), the
-chosen actions become the copies' controls, the world steps, and the per-step rewards
-(costs, new wall contacts, new broken rules) go to the learning nodes that acted. A copy's
+learning nodes"): the trees are ticked and every decision answered (``ControlLoop``, then
+scripted answerers such as the navigator of ``MoveTo``), the actions become the controls,
+the world steps, and the per-step rewards (costs, new wall contacts, new broken rules) go to
+the learning nodes that acted. A copy's
 episode ends when its tree's root returns SUCCESS or FAILURE (score and time are taken at
 that tick) or at the time limit; the tree is halted (running learning nodes end truncated)
 and the copy is reset in place, so its tree starts again on the next step.
@@ -21,6 +22,12 @@ from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brain import Brain
 from mdrlbt.learning.control_loop import ControlLoop, finished
+
+
+class DecisionSource(Protocol):
+    """Answers scripted requests (``MoveTo``'s navigator) between the ticks and the step."""
+
+    def answer(self) -> None: ...
 
 
 class ScenarioWorld(Protocol):
@@ -72,7 +79,7 @@ class EpisodeRunner:
         ledger: np.ndarray,
         action_out: np.ndarray,
         max_episode_steps: int,
-        on_world_change: list[int] | None = None,
+        answerers: Sequence[DecisionSource] = (),
     ) -> None:
         self.world = world
         self.trees = list(trees)
@@ -81,7 +88,7 @@ class EpisodeRunner:
         self.ledger = ledger
         self.action_out = action_out
         self.max_episode_steps = max_episode_steps
-        self.world_version = on_world_change if on_world_change is not None else [0]
+        self.answerers = list(answerers)
         self.copies = np.arange(world.n_envs)
         self.episode_steps = np.zeros(world.n_envs, dtype=np.int64)
         self._walls = world.wall_contacts().astype(np.float64)
@@ -97,9 +104,10 @@ class EpisodeRunner:
             world.mark_finished(tree_done)
             done_scores = world.scores()[tree_done]
             done_times = world.times()[tree_done]
+        for answerer in self.answerers:
+            answerer.answer()
         world.set_actions(self.action_out)
         world.step()
-        self.world_version[0] += 1
         walls = world.wall_contacts().astype(np.float64)
         rules = world.rule_breaks().astype(np.float64)
         wall_onsets, rule_onsets = walls - self._walls, rules - self._rules
@@ -137,7 +145,6 @@ class EpisodeRunner:
     def begin_episodes(self, copies: np.ndarray) -> None:
         """Reset ``copies`` in place; their trees start again on the next step."""
         self.world.reset(copies)
-        self.world_version[0] += 1
         self.ledger[copies] = 0.0
         self.episode_steps[copies] = 0
         self._walls[copies] = self.world.wall_contacts()[copies]

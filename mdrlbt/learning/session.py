@@ -14,7 +14,7 @@ import numpy as np
 
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brain import Brain, BrainKind, LearnerFactory
-from mdrlbt.learning.episodes import EpisodeRunner, ScenarioWorld
+from mdrlbt.learning.episodes import DecisionSource, EpisodeRunner, ScenarioWorld
 from mdrlbt.learning.runtime import GoalFactory, LearningRuntime, ObserverFactory, attach_tree
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
@@ -64,7 +64,7 @@ def build_session(
     learners: Callable[[Brain], LearnerFactory],
     action_out: np.ndarray,
     max_episode_steps: int,
-    world_version: list[int] | None = None,
+    answerers: Sequence[DecisionSource] = (),
 ) -> Session:
     """``make_tree(copy)`` builds copy ``copy``'s tree with a context carrying
     ``runtime.copy(copy)`` as ``context.learning``."""
@@ -82,6 +82,6 @@ def build_session(
         runtime.ledger,
         action_out,
         max_episode_steps,
-        world_version,
+        answerers,
     )
     return Session(runtime, brains, trees, runner)

@@ -24,13 +24,7 @@ from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
 from mdrlbt.rl.transitions import ActionSpace
-from mdrlbt.training.sim_binding import (
-    ACTION_SPACES,
-    GoalFactory,
-    LearningCopyView,
-    ObserverCache,
-    SimWorld,
-)
+from mdrlbt.training.sim_binding import ACTION_SPACES, GoalFactory, ObserverCache, SimWorld
 
 LEARNING_CLASSES: dict[str, type] = {
     "Learn": Learn,
@@ -150,32 +144,34 @@ def check_goals(doc: TreeDocument, sim: SimWorld) -> None:
 
 def start_session(prepared: Prepared, seed: int) -> Session:
     """Brains, one attached tree instance per copy, and the episode runner."""
+    from mdrlbt.sim.navigator import Navigator
+    from mdrlbt.sim.nodes import TreeContext
+
     sim, blueprint = prepared.sim, prepared.blueprint
     world = sim.world
     runtime = make_runtime(
         prepared.specs, sim.n_envs, sim.times(), GoalFactory(sim), ObserverCache(sim)
     )
     order = {name: index for index, name in enumerate(runtime.brains)}
+    continuous = any(s.kind is BrainKind.ACTION and not s.space.discrete for s in prepared.specs)
+    if continuous:
+        action_out = np.zeros((sim.n_envs, 2), dtype=np.float32)
+        answerers: list[Navigator] = []
+    else:
+        action_out = np.zeros(sim.n_envs, dtype=np.int64)
+        answerers = [Navigator(world, action_out)]
+    navigator = answerers[0] if answerers else None
 
     def make_tree(copy: int):  # noqa: ANN202
-        view = LearningCopyView(world, copy, runtime.copy(copy))
-        return blueprint.instantiate(context=view, clock=lambda: float(world.state.time[copy]))
+        context = TreeContext(world, copy, navigator, runtime.copy(copy))
+        return blueprint.instantiate(context=context, clock=context.clock)
 
     def learners(brain: Brain):  # noqa: ANN202
         return learner_factory(brain.settings, seed + 1000 * order[brain.name])
 
-    action_out = np.zeros(sim.n_envs, dtype=np.int64)
-    if any(s.kind is BrainKind.ACTION and not s.space.discrete for s in prepared.specs):
-        action_out = np.zeros((sim.n_envs, 2), dtype=np.float32)
     try:
         return build_session(
-            sim,
-            runtime,
-            make_tree,
-            learners,
-            action_out,
-            sim.max_episode_steps(),
-            sim.version,
+            sim, runtime, make_tree, learners, action_out, sim.max_episode_steps(), answerers
         )
     except ValueError as error:
         raise _error(prepared.doc.pos, str(error), "", "learning.attach") from None

@@ -1,8 +1,9 @@
 """The MuJoCo ``World`` as the learning layer sees it: goals, observations, action spaces.
 
-- ``SimWorld`` adapts a ``World`` to ``ScenarioWorld`` (arrays over copies).
-- ``LearningCopyView`` is the context of a copy's tree: the scenario's ``CopyView`` (so
-  scenario nodes work unchanged) plus ``learning``, the copy's link to the brains.
+- ``SimWorld`` adapts a ``World`` to ``ScenarioWorld`` (arrays over copies); it also has what
+  ``mdrlbt.evaluate``'s loop uses of a world, so trained trees are evaluated through it.
+- A copy's tree gets the scenario's ``TreeContext`` (scenario nodes, ``MoveTo`` with its
+  ``Navigator``) whose ``learning`` is the copy's link to the brains.
 - Goals: ``reach`` an object (the task that reaches it), ``task`` by name, or ``complete``
   (every required task of the episode: the flat baseline's goal).
 - Observers gather rows of ``World.observe(groups)``, computed once per world change for all
@@ -15,7 +16,7 @@ import numpy as np
 
 from mdrlbt.bt.node import TreeNode
 from mdrlbt.learning.brain import Brain
-from mdrlbt.learning.runtime import CopyLearning, Goal
+from mdrlbt.learning.runtime import Goal
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.copy_view import CopyView
 from mdrlbt.sim.world import World
@@ -33,17 +34,9 @@ GOAL_PREDICATES = ("reach", "task", "complete")
 """Goals a ``Learn`` node may have; an empty goal never holds (the node runs until halted)."""
 
 
-class LearningCopyView(CopyView):
-    __slots__ = ("learning",)
-
-    def __init__(self, world: World, index: int, learning: CopyLearning) -> None:
-        super().__init__(world, index)
-        self.learning = learning
-
-
 class SimWorld:
     """``ScenarioWorld`` over a ``World``; ``version[0]`` counts changes of the world state
-    (steps, resets, new targets) so observers know when to recompute."""
+    (steps, resets, new targets) so that observers know when to recompute."""
 
     def __init__(self, world: World) -> None:
         self.world = world
@@ -55,11 +48,17 @@ class SimWorld:
     def set_actions(self, actions: np.ndarray) -> None:
         self.world.set_actions(actions)
 
+    @property
+    def state(self):  # noqa: ANN201 - the world's EpisodeState
+        return self.world.state
+
     def step(self) -> None:
         self.world.step()
+        self.version[0] += 1
 
-    def reset(self, copies: np.ndarray) -> None:
+    def reset(self, copies: np.ndarray | None = None) -> None:
         self.world.reset(copies)
+        self.version[0] += 1
 
     def mark_finished(self, mask: np.ndarray) -> None:
         self.world.mark_finished(mask)

@@ -1,4 +1,4 @@
-"""``load_trained``: a finished (or checkpointed) run, ready to be evaluated.
+"""``load_run``: a finished (or checkpointed) run, ready to be evaluated.
 
 Evaluation builds a fresh world and fresh trees, loads every brain from the run's latest
 checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
@@ -45,6 +45,23 @@ class TrainedRun:
             brain.deterministic = deterministic
         return session
 
+    def prepared_run(self, envs: int, seed: int, deterministic: bool = True) -> Any:
+        """The run as ``mdrlbt.evaluate`` measures trees: a ``PreparedRun`` whose loop ticks
+        with the learning ``ControlLoop`` (brains answer, never learn)."""
+        from mdrlbt.evaluate import EvalLoop, PreparedRun
+
+        session = self.session(envs, seed, deterministic)
+        runner, ledger = session.runner, session.runtime.ledger
+
+        def restart(copies: np.ndarray) -> None:
+            for copy in copies.tolist():
+                session.trees[copy].halt()
+            ledger[copies] = 0.0
+
+        world = runner.world
+        loop = EvalLoop(world, runner.loop.tick, restart, runner.action_out, runner.answerers)
+        return PreparedRun(world, session.trees, loop, str(self.config["scenario"]))
+
     def evaluate(
         self, episodes: int, n_envs: int = 64, seed: int = 1, deterministic: bool = True
     ) -> Evaluation:
@@ -72,7 +89,7 @@ class TrainedRun:
         )
 
 
-def load_trained(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
+def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
     """The run in ``run_dir`` with its latest checkpoint (or ``checkpoint``)."""
     run_dir = Path(run_dir)
     config = read_config(run_dir)
@@ -80,3 +97,9 @@ def load_trained(run_dir: str | Path, checkpoint: str | Path | None = None) -> T
     if path is None:
         raise CheckpointError(run_dir, "holds no checkpoint (train it first)")
     return TrainedRun(run_dir, config, run_dir / config["tree_file"], path)
+
+
+def load_trained(run_dir: str | Path, envs: int, seed: int, deterministic: bool = True) -> Any:
+    """What ``mdrlbt.evaluate`` calls for a run directory: its ``PreparedRun`` of ``envs``
+    copies, greedy by default (``deterministic=False`` samples from the policies)."""
+    return load_run(run_dir).prepared_run(envs, seed, deterministic)

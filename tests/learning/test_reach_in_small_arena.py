@@ -6,7 +6,7 @@ import shutil
 from pathlib import Path
 
 from mdrlbt.sim.world import SCENARIOS_DIR
-from mdrlbt.training import Progress, load_trained, train
+from mdrlbt.training import Progress, load_run, train
 
 TASK = """\
 scenario: small_arena
@@ -52,5 +52,5 @@ def test_learn_node_reaches_the_victim_in_a_small_arena(tmp_path: Path) -> None:
     print([(row.steps, row.score_mean) for row in rows])
     assert rows[0].score_mean < 50.0
     assert rows[-1].score_mean >= 90.0
-    greedy = load_trained(tmp_path / "run").evaluate(32, n_envs=16, seed=1)
+    greedy = load_run(tmp_path / "run").evaluate(32, n_envs=16, seed=1)
     assert greedy.succeeded.mean() >= 0.9

@@ -14,7 +14,7 @@ import torch
 from mdrlbt.dsl.diagnostics import DiagnosticError
 from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.training import RunDirError, load_trained, train
+from mdrlbt.training import RunDirError, load_run, train
 
 TREE = """\
 mdrlbt: 1
@@ -120,8 +120,16 @@ def test_run_directory_holds_config_tree_metrics_and_tensorboard(
     assert names == ["checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml"]
     assert any((tmp_path / "run" / "tensorboard").iterdir())
     assert result.checkpoint == latest_checkpoint(tmp_path / "run")
-    evaluation = load_trained(tmp_path / "run").evaluate(3, n_envs=2, seed=0)
+    evaluation = load_run(tmp_path / "run").evaluate(3, n_envs=2, seed=0)
     assert evaluation.scores.shape == evaluation.times.shape == (3,)
+
+
+def test_evaluate_measures_a_run_directory(tree: Path, tmp_path: Path) -> None:
+    from mdrlbt.evaluate import evaluate
+
+    train(tree, 200, tmp_path / "run", **RUN)
+    summary, log = evaluate(str(tmp_path / "run"), episodes=6, seed=0, envs=3)
+    assert (summary.episodes, summary.envs, log.scores.shape) == (6, 3, (6,))
 
 
 def test_unknown_goal_target_is_reported_at_its_place(tmp_path: Path) -> None:
