@@ -6,7 +6,7 @@ Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decisi
 1. values V(s), V(s') of every stored transition under the current network, one head per
    reward signal (extrinsic, curiosity, rnd), and the intrinsic rewards;
 2. GAE(λ) per signal with that signal's discount γ^k per transition (SMDP steps), advantages
-   summed over signals, normalized per minibatch;
+   summed over signals, normalized per minibatch; intrinsic signals are non-episodic;
 3. ``num_epoch`` passes of minibatches of the clipped surrogate
    L = −min(ρA, clip(ρ, 1±ε)A) + ½ Σ_signals (V − R)² − β H(π), with ρ = π/π_old,
    optional value clipping, gradient-norm clipping and ML-Agents' linear schedules;
@@ -78,6 +78,7 @@ class PPO:
         )
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
         self.buffer = RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space)
+        self.signal_reward_means: dict[str, float] = {}
         self.steps = 0
         self.updates = 0
         self.frozen = settings.frozen
@@ -130,9 +131,14 @@ class PPO:
             values = self.network.split(self.network(obs))[1].double().numpy()
             next_values = self.network.split(self.network(next_obs))[1].double().numpy()
             rewards = [buf.rewards[:size].astype(np.float64)]
-            for signal in self.signals.values():
+            for name, signal in self.signals.items():
                 rewards.append(signal.rewards(obs, actions, next_obs).double().numpy())
+                self.signal_reward_means[name] = float(rewards[-1].mean())
         bounds = np.asarray(buf.row_bounds)
+        terminated, truncated = buf.terminated[:size], buf.truncated[:size]
+        # Intrinsic returns are not episodic (Burda et al. 2018, section 2.3): an episode's end
+        # only cuts the chain and bootstraps, so reaching a goal does not cost curiosity reward.
+        no_termination, ended = np.zeros_like(terminated), terminated | truncated
         advantages = np.zeros(size)
         returns = np.empty((size, len(self.gammas)))
         for head, (gamma, strength) in enumerate(zip(self.gammas, self.strengths, strict=True)):
@@ -142,8 +148,8 @@ class PPO:
                 values[:, head],
                 next_values[:, head],
                 np.power(gamma, buf.steps[:size].astype(np.float64)),
-                buf.terminated[:size],
-                buf.truncated[:size],
+                terminated if head == 0 else no_termination,
+                truncated if head == 0 else ended,
                 self.hp.lambd,
                 bounds,
             )
@@ -208,6 +214,7 @@ class PPO:
             "entropy": stats[2],
             "reward_signal_loss": stats[3],
             "learning_rate": lr,
+            **{f"{name}_reward": value for name, value in self.signal_reward_means.items()},
         }
 
     def _losses(self, obs, actions, masks, old_log_probs, advantages, returns, old_values, eps):

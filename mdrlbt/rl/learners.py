@@ -1,0 +1,26 @@
+"""Build the learner a brain's settings ask for."""
+
+from __future__ import annotations
+
+from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.ppo import PPO
+from mdrlbt.rl.sac import SAC
+from mdrlbt.rl.sac_discrete import DiscreteSAC
+from mdrlbt.rl.transitions import ActionSpace
+
+Learner = PPO | SAC | DiscreteSAC
+
+
+def make_learner(
+    settings: BrainSettings, obs_size: int, space: ActionSpace, max_batch: int = 1024
+) -> Learner:
+    """PPO, or SAC (continuous) / DiscreteSAC (discrete) for ``algorithm: sac``.
+
+    ``max_batch`` bounds how many transitions one ``record`` call may bring (PPO's slack).
+    """
+    seed = 0 if settings.seed is None else settings.seed
+    if settings.algorithm == "ppo":
+        return PPO(settings, obs_size, space, seed=seed, max_batch=max_batch)
+    if space.discrete:
+        return DiscreteSAC(settings, obs_size, space, seed=seed)
+    return SAC(settings, obs_size, space, seed=seed)
