@@ -3,7 +3,8 @@
 A tree file, YAML or XML, becomes one ``TreeDocument``. Attribute values are kept as the
 strings BehaviorTree.CPP would see (``num_attempts="3"``, ``value="{target}"``), so YAML and
 XML convert into each other without loss; the compiler gives them their types. Every node,
-attribute and brain keeps the ``SourcePos`` it came from; positions are not part of a
+attribute and brain keeps the ``SourcePos`` it came from, and the comments written beside
+it (``# ...`` in YAML, ``<!-- ... -->`` in XML); neither positions nor comments are part of a
 document's identity (``same_document`` compares documents without them).
 """
 
@@ -15,12 +16,37 @@ from typing import Any
 from mdrlbt.dsl.diagnostics import SourcePos
 
 FORMAT_VERSION = 1
+END_COMMENTS = "#end"
+"""The key of ``TreeDocument.comments`` for comments after everything else in a file."""
 
 
 @dataclass(slots=True)
 class Attribute:
+    """An attribute's value as text, where its name is (``pos``) and where its value's text
+    starts (``value_pos``, after the opening quote if quoted).
+
+    ``value_anchors`` is empty when the value is a verbatim copy of one line of the source;
+    otherwise (XML entities such as ``&amp;``, YAML escapes, a value over several lines) it
+    lists ``(offset in the value, position in the file)`` at every place where the value and
+    the source stop running in step, first at offset 0. ``pos_at`` uses them.
+    """
+
     value: str
     pos: SourcePos
+    value_pos: SourcePos | None = None
+    value_anchors: tuple[tuple[int, SourcePos], ...] = ()
+
+    def pos_at(self, offset: int) -> SourcePos:
+        """The file position of character ``offset`` of the value."""
+        if self.value_anchors:
+            start, where = self.value_anchors[0]
+            for anchor in self.value_anchors:
+                if anchor[0] > offset:
+                    break
+                start, where = anchor
+            return SourcePos(where.file, where.line, where.column + offset - start)
+        where = self.value_pos or self.pos
+        return SourcePos(where.file, where.line, where.column + offset)
 
 
 @dataclass(slots=True)
@@ -32,6 +58,9 @@ class NodeDoc:
     pos: SourcePos
     attrs: dict[str, Attribute] = field(default_factory=dict)
     children: list[NodeDoc] = field(default_factory=list)
+    comments: list[str] = field(default_factory=list)
+    """Comment lines written before the node or beside it and its attributes, without the
+    ``#`` (or ``<!--``/``-->``) and one space after it."""
 
     def attr(self, name: str) -> str | None:
         found = self.attrs.get(name)
@@ -51,6 +80,7 @@ class BrainDoc:
     pos: SourcePos
     settings: dict[str, Any] = field(default_factory=dict)
     key_pos: dict[str, SourcePos] = field(default_factory=dict)
+    comments: list[str] = field(default_factory=list)
 
 
 @dataclass(slots=True)
@@ -67,6 +97,9 @@ class TreeDocument:
     "description"?: str}}, "attributes"?: {name: str}}`` where ``attributes`` keeps other XML
     attributes of the model element (Groot2's ``editable``...). ``node_model_pos`` gives
     where each entry was declared.
+
+    ``comments`` holds the comments of the top-level keys (``name``, ``brains``, ``root``,
+    ...) by key, and those after the last key under ``END_COMMENTS``.
     """
 
     path: str
@@ -80,6 +113,7 @@ class TreeDocument:
     node_models: dict[str, dict[str, Any]] = field(default_factory=dict)
     includes: list[str] = field(default_factory=list)
     node_model_pos: dict[str, SourcePos] = field(default_factory=dict)
+    comments: dict[str, list[str]] = field(default_factory=dict)
 
     @property
     def root(self) -> NodeDoc:

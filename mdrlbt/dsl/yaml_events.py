@@ -11,23 +11,31 @@ constructor, so that every check happens here, once, before any value exists:
 * duplicate keys are reported at the second key;
 * one document per file.
 
-Positions are ruamel's 0-based marks made 1-based.
+Positions are the parser's 0-based marks made 1-based. Every scalar keeps where its text
+starts (after the quote, if quoted) and, when it is not a verbatim copy of one line, an
+anchor per run of characters (:mod:`mdrlbt.dsl.value_map`), so a diagnostic about a token
+inside a value points at the token. Events come from :mod:`mdrlbt.dsl.yaml_parse` (the C
+parser when it is installed); comments are found in the text outside every scalar
+(:mod:`mdrlbt.dsl.yaml_comments`).
 """
 
 from __future__ import annotations
 
-import io
+from collections.abc import Iterator
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
-from ruamel.yaml import YAML
 from ruamel.yaml import events as ev
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
-from ruamel.yaml.nodes import ScalarNode
 from ruamel.yaml.reader import ReaderError
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
-from mdrlbt.dsl.scalars import CORE_TAGS, RESOLVER, STR, TAG_PREFIX, construct
+from mdrlbt.dsl.scalars import CORE_TAGS, STR, TAG_PREFIX, construct, resolve_plain
+from mdrlbt.dsl.source import SourceText
+from mdrlbt.dsl.value_map import Anchors, value_positions, yaml_value_offsets
+from mdrlbt.dsl.yaml_comments import Comment, find_comments
+from mdrlbt.dsl.yaml_parse import c_events, has_c_parser, pure_error_near, pure_events
 
 MAX_DEPTH = 200
 """Mappings and sequences nested deeper than this are refused (a tree level is ~3 of them)."""
@@ -38,6 +46,8 @@ class YScalar:
     text: str
     tag: str
     pos: SourcePos
+    value_pos: SourcePos | None = None
+    anchors: Anchors = ()
 
 
 @dataclass(slots=True)
@@ -53,6 +63,19 @@ class YSeq:
 
 
 YNode = YScalar | YMap | YSeq
+
+
+@dataclass(slots=True)
+class YamlTree:
+    """A parsed file: its one document (``None`` if empty or unusable), the problems found,
+    and its comments in file order."""
+
+    root: YNode | None
+    diagnostics: list[Diagnostic]
+    comments: list[Comment] = field(default_factory=list)
+
+
+_cached_resolve = lru_cache(maxsize=4096)(resolve_plain)
 
 
 def plain_value(node: YNode, prefix: str, key_pos: dict[str, SourcePos]) -> Any:
@@ -88,8 +111,10 @@ def _short_tag(tag: str) -> str:
 
 
 class _Builder:
-    def __init__(self, path: str) -> None:
-        self.path = path
+    def __init__(self, source: SourceText) -> None:
+        self.source = source
+        self.path = source.path
+        self.scalar_spans: list[tuple[int, int]] = []
         self.diagnostics: list[Diagnostic] = []
         self.stack: list[YMap | YSeq] = []
         self.pending_keys: list[YScalar | None] = []
@@ -167,15 +192,54 @@ class _Builder:
         self.seen_keys.pop()
         self.attach(node)
 
+    def scalar(self, event: ev.ScalarEvent) -> YScalar:
+        start, end = event.start_mark, event.end_mark
+        value: str = event.value
+        pos = SourcePos(self.path, start.line + 1, start.column + 1)
+        tag = _tag_text(event)
+        if tag is None:
+            tag = _cached_resolve(value) if event.implicit[0] else STR
+        else:
+            self.check_tag(event)
+            if tag not in CORE_TAGS or tag == "!":
+                tag = STR
+        style = event.style or ""
+        if style == "" and start.index == end.index:
+            pos = self.empty_value_pos(pos)
+        self.scalar_spans.append((start.index, end.index))
+        if style == "":
+            if start.line == end.line:
+                return YScalar(value, tag, pos, pos)
+            text_start, text_end = start.index, end.index
+        elif style in "\"'":
+            text_start, text_end = start.index + 1, end.index - 1
+            same_line = start.line == end.line and text_end - text_start == len(value)
+            if same_line and self.source.text.startswith(value, text_start):
+                value_pos = SourcePos(self.path, pos.line, pos.column + 1)
+                return YScalar(value, tag, pos, value_pos)
+        else:  # a block scalar: its text starts on the line after the header
+            header_end = self.source.text.find("\n", start.index, end.index)
+            text_start, text_end = (end.index if header_end == -1 else header_end + 1), end.index
+        offsets = yaml_value_offsets(self.source.text, text_start, text_end, style, value)
+        value_pos, anchors = value_positions(self.source, offsets, text_start)
+        return YScalar(value, tag, pos, value_pos, anchors)
+
+    def empty_value_pos(self, mark_pos: SourcePos) -> SourcePos:
+        """An empty mapping value sits just after its key's ``:``. (The parsers place it
+        differently: libyaml at the next token or line end, ruamel's at the next blank.)"""
+        if not self.stack or isinstance(self.stack[-1], YSeq) or self.pending_keys[-1] is None:
+            return mark_pos
+        text = self.source.text
+        index = self.scalar_spans[-1][1]
+        while index < len(text) and text[index] in " \t":
+            index += 1
+        if index < len(text) and text[index] == ":":
+            return self.source.pos_at(index + 1)
+        return mark_pos
+
     def feed(self, event: ev.Event) -> None:
         if isinstance(event, ev.ScalarEvent):
-            self.check_tag(event)
-            tag = _tag_text(event)
-            if tag is None:
-                tag = str(RESOLVER.resolve(ScalarNode, event.value, event.implicit))
-            elif tag not in CORE_TAGS or tag == "!":
-                tag = STR
-            self.attach(YScalar(event.value, tag, self.pos(event)))
+            self.attach(self.scalar(event))
         elif isinstance(event, ev.MappingStartEvent):
             self.check_tag(event)
             self.open(YMap(self.pos(event)), event)
@@ -227,25 +291,53 @@ def _parse_error_message(error: YAMLError) -> str:
     return "invalid YAML: " + str(error).splitlines()[0]
 
 
-def build_yaml_tree(path: str, text: str) -> tuple[YNode | None, list[Diagnostic]]:
-    """The file's one document as a positioned tree (``None`` if empty or unreadable)."""
-    builder = _Builder(path)
+def _syntax_error(path: str, text: str, error: YAMLError) -> Diagnostic:
+    return Diagnostic(
+        _parse_error_pos(path, text, error),
+        _parse_error_message(error),
+        "check indentation, quotes and brackets near this place",
+        "yaml.syntax",
+    )
+
+
+def _read(builder: _Builder, events: Iterator[ev.Event]) -> YNode | None:
+    """Feed every event to ``builder``; its root, or ``None`` if it had to stop."""
     try:
-        for event in YAML(typ="rt").parse(io.StringIO(text)):
+        for event in events:
             builder.feed(event)
     except _Stop:
-        return None, builder.diagnostics
+        return None
+    return builder.root
+
+
+def read_yaml_tree(source: SourceText) -> YamlTree:
+    """The file's one document as a positioned tree, its problems and its comments."""
+    path, text = source.path, source.text
+    builder = _Builder(source)
+    try:
+        if has_c_parser():
+            try:
+                root = _read(builder, c_events(text))
+            except YAMLError as c_error:
+                found = pure_error_near(text, c_error)
+                if found is not None:
+                    raise found from None
+                builder = _Builder(source)
+                root = _read(builder, pure_events(text))
+        else:
+            root = _read(builder, pure_events(text))
     except YAMLError as error:
-        builder.diagnostics.append(
-            Diagnostic(
-                _parse_error_pos(path, text, error),
-                _parse_error_message(error),
-                "check indentation, quotes and brackets near this place",
-                "yaml.syntax",
-            )
-        )
-        return None, builder.diagnostics
+        return YamlTree(None, builder.diagnostics + [_syntax_error(path, text, error)])
     except RecursionError:
         builder.error(SourcePos(path, 1, 1), "nesting too deep", "flatten the tree", "yaml.depth")
-        return None, builder.diagnostics
-    return builder.root, builder.diagnostics
+        return YamlTree(None, builder.diagnostics)
+    if root is None:
+        return YamlTree(None, builder.diagnostics)
+    comments = find_comments(source, builder.scalar_spans)
+    return YamlTree(root, builder.diagnostics, comments)
+
+
+def build_yaml_tree(path: str, text: str) -> tuple[YNode | None, list[Diagnostic]]:
+    """The text's one document as a positioned tree (``None`` if empty or unreadable)."""
+    tree = read_yaml_tree(SourceText(path, text))
+    return tree.root, tree.diagnostics

@@ -22,6 +22,10 @@
         Inverter:
           child: AlwaysFailure    # ``child:`` for one child, ``children:`` for a list
 
+Comments stay with what they describe (:mod:`mdrlbt.dsl.yaml_comments`): a node's comments
+are those on the lines before it and at the end of its own and its attributes' lines; a
+brain keeps the comments of its settings; a top-level key keeps its own.
+
 A node is ``Kind: body`` (a one-key mapping) or a bare ``Kind``. The body maps attribute
 names to scalars; attribute values are kept as their source text, as BehaviorTree.CPP would
 see them in XML (``3`` -> ``"3"``, ``true`` -> ``"true"``, ``0.5`` -> ``"0.5"``).
@@ -33,12 +37,20 @@ from __future__ import annotations
 from typing import Any
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
-from mdrlbt.dsl.model import FORMAT_VERSION, Attribute, BrainDoc, NodeDoc, TreeDocument
+from mdrlbt.dsl.model import (
+    END_COMMENTS,
+    FORMAT_VERSION,
+    Attribute,
+    BrainDoc,
+    NodeDoc,
+    TreeDocument,
+)
 from mdrlbt.dsl.names import choices_hint, name_problem, unwritable_character
 from mdrlbt.dsl.node_models import CATEGORIES, DIRECTIONS, MODEL_KEYS, PORT_KEYS
 from mdrlbt.dsl.scalars import NULL
 from mdrlbt.dsl.source import SourceText
-from mdrlbt.dsl.yaml_events import YMap, YNode, YScalar, YSeq, build_yaml_tree, plain_value
+from mdrlbt.dsl.yaml_comments import attach_comments
+from mdrlbt.dsl.yaml_events import YMap, YNode, YScalar, YSeq, plain_value, read_yaml_tree
 
 TOP_LEVEL_KEYS = (
     "mdrlbt",
@@ -67,6 +79,8 @@ class _YamlReader:
     def __init__(self, path: str) -> None:
         self.path = path
         self.diagnostics: list[Diagnostic] = []
+        self.places: list[tuple[SourcePos, list[str]]] = []
+        """Where comments can belong: a position and the comment list of what is there."""
 
     def error(self, pos: SourcePos, message: str, hint: str, code: str) -> None:
         self.diagnostics.append(Diagnostic(pos, message, hint, code))
@@ -128,6 +142,7 @@ class _YamlReader:
         root: tuple[YScalar, NodeDoc | None] | None = None
         subtrees: list[tuple[YScalar, NodeDoc | None]] = []
         for key, value in top_map.entries:
+            self.places.append((key.pos, doc.comments.setdefault(key.text, [])))
             if key.text == "mdrlbt":
                 self.version(value, doc)
             elif key.text in ("name", "scenario"):
@@ -187,7 +202,10 @@ class _YamlReader:
         trees = []
         for key, body in found.entries:
             if self.name(key, "tree ID") is not None:
-                trees.append((key, self.node(body, 0)))
+                tree = self.node(body, 0)
+                if tree is not None:
+                    self.places.append((key.pos, tree.comments))
+                trees.append((key, tree))
         return trees
 
     # -- nodes -----------------------------------------------------------------------------
@@ -197,7 +215,9 @@ class _YamlReader:
             text = self.text(value, "a node")
             if text is None or self.kind(value) is None:
                 return None
-            return NodeDoc(kind=text, pos=value.pos)
+            bare = NodeDoc(kind=text, pos=value.pos)
+            self.places.append((value.pos, bare.comments))
+            return bare
         if isinstance(value, YSeq) or len(value.entries) != 1:
             keys = ", ".join(k.text for k, _ in value.entries) if isinstance(value, YMap) else ""
             found = f"a mapping with keys {keys}" if keys else _describe(value)
@@ -212,6 +232,7 @@ class _YamlReader:
         if self.kind(key) is None:
             return None
         node = NodeDoc(kind=key.text, pos=key.pos)
+        self.places.append((key.pos, node.comments))
         if isinstance(body, YSeq):
             node.children = self.children(body, depth)
             return node
@@ -220,6 +241,7 @@ class _YamlReader:
             return node
         child_key: YScalar | None = None
         for name_node, item in found.entries:
+            self.places.append((name_node.pos, node.comments))
             if name_node.text in CHILD_KEYS:
                 if child_key is not None:
                     self.error(
@@ -238,8 +260,8 @@ class _YamlReader:
                 continue
             attr_name = self.name(name_node, "attribute")
             text = self.text(item, f"attribute '{name_node.text}'")
-            if attr_name is not None and text is not None:
-                node.attrs[attr_name] = Attribute(text, name_node.pos)
+            if attr_name is not None and text is not None and isinstance(item, YScalar):
+                node.attrs[attr_name] = Attribute(text, name_node.pos, item.value_pos, item.anchors)
         return node
 
     def kind(self, key: YScalar) -> str | None:
@@ -281,6 +303,8 @@ class _YamlReader:
                 continue
             brain = BrainDoc(name=key.text, pos=key.pos)
             brain.settings = self.plain(settings, "", brain.key_pos)
+            self.places.append((key.pos, brain.comments))
+            self.places.extend((pos, brain.comments) for pos in brain.key_pos.values())
             doc.brains[key.text] = brain
 
     def plain(self, node: YNode, prefix: str, key_pos: dict[str, SourcePos]) -> Any:
@@ -299,6 +323,7 @@ class _YamlReader:
             if self.name(key, "node ID") is None or model is None:
                 continue
             entry = self.node_model(key.text, model)
+            self.places.append((key.pos, doc.comments.setdefault("node_models", [])))
             if entry is not None:
                 doc.node_models[key.text] = entry
                 doc.node_model_pos[key.text] = key.pos
@@ -375,9 +400,15 @@ class _YamlReader:
 
 def load_yaml(source: SourceText) -> tuple[TreeDocument | None, list[Diagnostic]]:
     """Read a YAML tree file; the document is ``None`` when it cannot be used at all."""
-    top, diagnostics = build_yaml_tree(source.path, source.text)
-    if top is None and diagnostics:
-        return None, diagnostics
+    tree = read_yaml_tree(source)
+    if tree.root is None and tree.diagnostics:
+        return None, tree.diagnostics
     reader = _YamlReader(source.path)
-    doc = reader.document(top)
-    return doc, diagnostics + reader.diagnostics
+    doc = reader.document(tree.root)
+    if doc is not None:
+        rest: list[str] = []
+        attach_comments(tree.comments, reader.places, rest)
+        if rest:
+            doc.comments[END_COMMENTS] = rest
+        doc.comments = {key: texts for key, texts in doc.comments.items() if texts}
+    return doc, tree.diagnostics + reader.diagnostics
