@@ -47,6 +47,8 @@ def check_child_count(ctx: CheckContext, node: NodeDoc, node_type: NodeType) -> 
         message = f"{node.kind} takes no children, got {count}"
     elif low == high == 1 and count != 1:
         message = f"{node.kind} takes exactly one child, got {count}"
+    elif low == high and count != low:
+        message = f"{node.kind} takes exactly {_children(low)}, got {count}"
     elif count < low:
         message = f"{node.kind} needs at least {_children(low)}, got {count}"
     elif high is not None and count > high:
@@ -149,6 +151,29 @@ def check_parallel_counts(ctx: CheckContext, node: NodeDoc, node_type: NodeType)
             )
 
 
+_LOOP_ELEMENTS = {"LoopInt": int, "LoopBool": bool, "LoopDouble": float, "LoopString": str}
+
+
+def check_loop_queue(ctx: CheckContext, node: NodeDoc, node_type: NodeType) -> None:
+    element_type = _LOOP_ELEMENTS.get(node_type.name)
+    attribute = node.attrs.get("queue")
+    if element_type is None or attribute is None or blackboard_key(attribute.value) is not None:
+        return
+    if attribute.value == "":
+        return
+    for number, part in enumerate(attribute.value.split(";"), start=1):
+        try:
+            convert_text(part, element_type)
+        except ConversionError as error:
+            ctx.error(
+                attribute.pos,
+                f"{node.kind}: port 'queue' element {number} {error}",
+                "separate the elements with ';', e.g. queue=\"1;2;3\"",
+                "port.value_type",
+            )
+            return
+
+
 NODE_CHECKS: tuple[NodeCheck, ...] = (
     check_child_count,
     check_port_names,
@@ -156,6 +181,7 @@ NODE_CHECKS: tuple[NodeCheck, ...] = (
     check_port_values,
     check_condition_scripts,
     check_parallel_counts,
+    check_loop_queue,
 )
 
 
