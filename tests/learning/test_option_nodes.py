@@ -141,3 +141,26 @@ def test_nested_options_decide_in_one_step() -> None:
     run.runner.step()
     assert world.goal.tolist() != [0, 0]
     assert run.runner.loop.rounds_used == 1
+
+
+def test_an_option_inside_an_option_decides_both_in_one_step() -> None:
+    world = LineWorld(2, [1, 2, 3])
+    inner = Spec(LearningSequence, {"brain": "inner"}, walks()[:2])
+    outer = Spec(LearningSequence, {"brain": "outer"}, [inner, Spec(WalkTo, {"job": 2})])
+    brains = {
+        "outer": (PLANNER, BrainKind.OPTION, ActionSpace(True, 2)),
+        "inner": (PLANNER, BrainKind.OPTION, ActionSpace(True, 2)),
+    }
+    observers = {"outer": line_observer(world), "inner": line_observer(world)}
+    run = session(world, outer, brains, observers, learners=recording())
+    run.runner.step()
+    # both copies walk in the very first step, the outer and (if chosen) the inner option
+    # having decided within it
+    assert world.position.tolist() != [0, 0] and 0 not in world.goal.tolist()
+    while world.resets < 2:
+        run.runner.step()
+    for copy, order in enumerate(world.completed_orders[:2]):
+        assert sorted(order) == [0, 1, 2], copy
+        assert abs(order.index(0) - order.index(1)) == 1  # the inner option's jobs run together
+    outer_learner = run.brains["outer"].learner
+    assert outer_learner.column("terminated").tolist().count(True) == 2

@@ -53,15 +53,33 @@ def tree(tmp_path: Path) -> Path:
 def brain_weights(checkpoint: Path) -> dict[str, torch.Tensor]:
     brains = read_checkpoint(checkpoint)["brains"]
     return {
-        f"{brain}.{key}": value
+        f"{brain}.{module}.{key}": value
         for brain, state in brains.items()
-        for key, value in state["modules"]["network"].items()
+        for module, weights in state["modules"].items()
+        if "optimizer" not in module
+        for key, value in weights.items()
     }
 
 
+SAC_PLANNER = """\
+  planner:
+    algorithm: sac
+    observations: [tasks]
+    hyperparameters: {batch_size: 8, buffer_size: 500, save_replay_buffer: true}
+    network_settings: {hidden_units: 8, num_layers: 1}
+"""
+
+
+@pytest.mark.parametrize("planner", ["ppo", "sac"])
 def test_resume_continues_counters_and_reproduces_the_next_update(
-    tree: Path, tmp_path: Path
+    planner: str, tmp_path: Path
 ) -> None:
+    text = TREE
+    if planner == "sac":
+        start = TREE.index("  planner:")
+        text = TREE[:start] + SAC_PLANNER + TREE[TREE.index("root:") :]
+    tree = tmp_path / "tiny.yaml"
+    tree.write_text(text)
     whole = train(tree, 800, tmp_path / "whole", **RUN)
     first = train(tree, 400, tmp_path / "parts", **RUN)
     assert first.steps == 400
@@ -72,6 +90,7 @@ def test_resume_continues_counters_and_reproduces_the_next_update(
     for name in ("navigator", "planner"):
         assert ours["brains"][name]["counters"] == theirs["brains"][name]["counters"]
     assert ours["brains"]["navigator"]["counters"]["updates"] > 1.0
+    assert ours["brains"]["planner"]["counters"]["updates"] > 1.0
     a, b = brain_weights(resumed.checkpoint), brain_weights(whole.checkpoint)
     assert a.keys() == b.keys()
     assert all(torch.equal(a[k], b[k]) for k in a)
@@ -182,3 +201,31 @@ def test_init_from_a_run_and_frozen_keeps_the_pretrained_weights(
     )
     assert after["navigator"]["counters"]["updates"] == 0.0
     assert after["planner"]["counters"]["updates"] > 0.0
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        (
+            "observations: [target, self]",
+            "observations: [target, selff]",
+            "7:5: error: brain 'navigator': unknown observation group 'selff' "
+            "(valid groups: rays, self, target, tasks, targets)",
+        ),
+        (
+            "actions: move4",
+            "actions: move5",
+            "8:5: error: brain 'navigator': unknown action space 'move5' "
+            "(valid action spaces: move4, thrust_turn)",
+        ),
+    ],
+)
+def test_brain_spaces_the_scenario_lacks_are_reported(
+    old: str, new: str, message: str, tmp_path: Path
+) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(TREE.replace(old, new))
+    with pytest.raises(DiagnosticError) as caught:
+        train(path, 40, tmp_path / "run", **RUN)
+    assert str(caught.value) == f"{path}:{message}"
+    assert not (tmp_path / "run").exists()
