@@ -73,6 +73,7 @@ class OffPolicyLearner:
     def record(self, batch: Transitions) -> None:
         if self.frozen:
             return
+        batch.check(self.obs_size, self.space)
         self.buffer.add(batch)
         self.normalizer.update(batch.obs)
         self.steps += len(batch)

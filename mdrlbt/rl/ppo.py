@@ -118,6 +118,7 @@ class PPO:
     def record(self, batch: Transitions) -> None:
         if self.frozen:
             return
+        batch.check(self.obs_size, self.space)
         self.buffer.add(batch)
         self.steps += len(batch)
 
@@ -171,6 +172,9 @@ class PPO:
         old_log_probs = torch.from_numpy(buf.log_probs[:size])
         masks = None if buf.masks is None else torch.from_numpy(buf.masks[:size])
         advantages, returns, old_values = self._targets(obs, next_obs, actions)
+        # A NaN/inf target would make the value loss non-finite in some minibatch; stop before
+        # the first minibatch so that no parameter moves.
+        self._check_finite("value", returns.sum() + advantages.sum())
 
         lr, beta, epsilon = (
             s.at(self.steps) for s in (self.learning_rate, self.beta, self.epsilon)

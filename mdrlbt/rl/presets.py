@@ -1,0 +1,96 @@
+"""Brain settings measured to solve the classic-control tasks the tests and benchmarks use.
+
+PPO on CartPole follows RL Baselines3 Zoo's tuned CartPole entry in spirit (small nets, lr 1e-3,
+linear decay) with 8 envs x 128 steps per update; it reached a deterministic return of 500 on
+seeds 0, 1 and 2 within 100k steps here. SAC on Pendulum uses lr 1e-3 (Zoo) with 64-unit nets,
+batch 128 and one gradient step every two env steps. Discrete SAC uses target entropy scale 0.5
+(0.98 of log|A| keeps CartPole's two-action policy nearly uniform).
+"""
+
+from __future__ import annotations
+
+from mdrlbt.rl.config import BrainSettings
+
+
+def cartpole_ppo(max_steps: int = 100_000, seed: int = 0) -> BrainSettings:
+    return BrainSettings.model_validate(
+        {
+            "algorithm": "ppo",
+            "seed": seed,
+            "max_steps": max_steps,
+            "hyperparameters": {
+                "batch_size": 128,
+                "buffer_size": 1024,
+                "learning_rate": 1.0e-3,
+                "beta": 0.0,
+                "lambd": 0.9,
+                "num_epoch": 10,
+            },
+            "network_settings": {"hidden_units": 64, "num_layers": 2},
+            "reward_signals": {"extrinsic": {"gamma": 0.99}},
+        }
+    )
+
+
+def pendulum_sac(max_steps: int = 15_000, seed: int = 0) -> BrainSettings:
+    return BrainSettings.model_validate(
+        {
+            "algorithm": "sac",
+            "seed": seed,
+            "max_steps": max_steps,
+            "hyperparameters": {
+                "batch_size": 128,
+                "buffer_size": 100_000,
+                "buffer_init_steps": 500,
+                "learning_rate": 1.0e-3,
+                "steps_per_update": 2.0,
+            },
+            "network_settings": {"hidden_units": 64, "num_layers": 2},
+            "reward_signals": {"extrinsic": {"gamma": 0.99}},
+        }
+    )
+
+
+def cartpole_discrete_sac(max_steps: int = 10_000, seed: int = 0) -> BrainSettings:
+    return BrainSettings.model_validate(
+        {
+            "algorithm": "sac",
+            "seed": seed,
+            "max_steps": max_steps,
+            "hyperparameters": {
+                "batch_size": 128,
+                "buffer_size": 50_000,
+                "buffer_init_steps": 500,
+                "learning_rate": 1.0e-3,
+                "steps_per_update": 2.0,
+                "init_entcoef": 0.1,
+                "target_entropy_scale": 0.5,
+            },
+            "network_settings": {"hidden_units": 64, "num_layers": 2},
+            "reward_signals": {"extrinsic": {"gamma": 0.99}},
+        }
+    )
+
+
+def gridworld_ppo(signal: str | None, max_steps: int = 40_000, seed: int = 0) -> BrainSettings:
+    """PPO for ``SparseGridWorld(16, size=10, max_steps=27)``, with ``curiosity``/``rnd``/None."""
+    signals: dict[str, object] = {"extrinsic": {"gamma": 0.99}}
+    if signal is not None:
+        signals[signal] = {"strength": 0.1, "learning_rate": 1.0e-3}
+    return BrainSettings.model_validate(
+        {
+            "algorithm": "ppo",
+            "seed": seed,
+            "max_steps": max_steps,
+            "hyperparameters": {
+                "batch_size": 256,
+                "buffer_size": 1024,
+                "learning_rate": 1.0e-3,
+                "beta": 0.01,
+                "lambd": 0.95,
+                "num_epoch": 4,
+            },
+            "network_settings": {"hidden_units": 64, "num_layers": 2},
+            "reward_signals": signals,
+        }
+    )

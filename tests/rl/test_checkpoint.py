@@ -1,0 +1,167 @@
+"""Checkpoints restore identical behaviour; bad files give a CheckpointError saying why."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from mdrlbt.rl.checkpoint import load_checkpoint, save_checkpoint
+from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.driver import make_vector_env, train
+from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
+from mdrlbt.rl.learners import make_learner
+from mdrlbt.rl.transitions import ActionSpace, Transitions
+
+CARTPOLE = ActionSpace(discrete=True, size=2)
+SETTINGS = BrainSettings.model_validate(
+    {
+        "algorithm": "ppo",
+        "hyperparameters": {"buffer_size": 64, "batch_size": 32, "num_epoch": 2},
+        "network_settings": {"hidden_units": 16, "normalize": True},
+        "reward_signals": {"rnd": {"encoding_size": 8}, "curiosity": {"encoding_size": 8}},
+    }
+)
+SAC_SETTINGS = BrainSettings.model_validate(
+    {
+        "algorithm": "sac",
+        "hyperparameters": {"batch_size": 16, "buffer_init_steps": 16},
+        "network_settings": {"hidden_units": 16},
+    }
+)
+PROBE = np.random.default_rng(0).normal(size=(32, 4)).astype(np.float32)
+
+
+def _trained(settings: BrainSettings, seed: int, steps: int):
+    learner = make_learner(settings, 4, CARTPOLE)
+    train(learner, make_vector_env("CartPole-v1", 4), steps, seed)
+    return learner
+
+
+def _optimizer_tensors(learner) -> list[torch.Tensor]:
+    tensors = []
+    for part in learner.modules().values():
+        if isinstance(part, torch.optim.Optimizer):
+            for state in part.state_dict()["state"].values():
+                tensors += [value for value in state.values() if isinstance(value, torch.Tensor)]
+    return tensors
+
+
+@pytest.mark.parametrize("settings", [SETTINGS, SAC_SETTINGS], ids=["ppo", "discrete_sac"])
+def test_round_trip_restores_outputs_and_optimizer_state(settings, tmp_path: Path) -> None:
+    source = _trained(settings, seed=0, steps=128)
+    save_checkpoint(source, tmp_path / "brain.pt")
+    restored = make_learner(settings, 4, CARTPOLE)
+    load_checkpoint(restored, tmp_path / "brain.pt")
+    for deterministic in (True, False):
+        expected = source.act(PROBE, deterministic=deterministic)
+        got = restored.act(PROBE, deterministic=deterministic)
+        np.testing.assert_array_equal(got.actions, expected.actions)
+        np.testing.assert_array_equal(got.log_probs, expected.log_probs)
+    for got, expected in zip(_optimizer_tensors(restored), _optimizer_tensors(source), strict=True):
+        torch.testing.assert_close(got, expected, rtol=0, atol=0)
+    assert (restored.steps, restored.updates) == (source.steps, source.updates)
+
+
+def test_training_continues_identically_after_a_reload(tmp_path: Path) -> None:
+    uninterrupted = _trained(SETTINGS, seed=3, steps=128)
+    train(uninterrupted, make_vector_env("CartPole-v1", 4), 128, seed=4)
+    first_half = _trained(SETTINGS, seed=3, steps=128)
+    save_checkpoint(first_half, tmp_path / "half.pt")
+    resumed = make_learner(SETTINGS, 4, CARTPOLE)
+    load_checkpoint(resumed, tmp_path / "half.pt")
+    train(resumed, make_vector_env("CartPole-v1", 4), 128, seed=4)
+    for got, expected in zip(
+        resumed.network.parameters(), uninterrupted.network.parameters(), strict=True
+    ):
+        torch.testing.assert_close(got, expected, rtol=0, atol=0)
+
+
+def test_corrupt_file_is_a_checkpoint_error(tmp_path: Path) -> None:
+    path = tmp_path / "brain.pt"
+    save_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+    path.write_bytes(path.read_bytes()[:200])
+    message = (
+        f"checkpoint {path}: cannot be read (the file is truncated or corrupt); "
+        "write it again with save"
+    )
+    with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
+        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+
+
+@pytest.mark.parametrize(
+    ("other", "problem"),
+    [
+        (
+            BrainSettings(algorithm="ppo", network_settings={"hidden_units": 16}),
+            "holds parts ['curiosity', 'curiosity_optimizer', 'network', 'optimizer', 'rnd', "
+            "'rnd_optimizer'], this brain has parts ['network', 'optimizer']",
+        ),
+        (
+            SETTINGS.model_copy(
+                update={
+                    "network_settings": SETTINGS.network_settings.model_copy(
+                        update={"hidden_units": 32}
+                    )
+                }
+            ),
+            "network.layers.0.weight has shape (2, 4, 16), this brain expects (2, 4, 32) "
+            "(check network_settings and the observation/action sizes)",
+        ),
+        (SAC_SETTINGS, "was written by PPO, cannot load it into DiscreteSAC"),
+    ],
+)
+def test_mismatched_checkpoint_is_a_checkpoint_error(other, problem, tmp_path: Path) -> None:
+    path = tmp_path / "brain.pt"
+    save_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+    with pytest.raises(CheckpointError, match=f"^{re.escape(f'checkpoint {path}: {problem}')}$"):
+        load_checkpoint(make_learner(other, 4, CARTPOLE), path)
+
+
+def test_missing_and_foreign_files(tmp_path: Path) -> None:
+    missing = tmp_path / "nothing.pt"
+    with pytest.raises(
+        CheckpointError, match=f"^{re.escape(f'checkpoint {missing}: file not found')}$"
+    ):
+        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), missing)
+    foreign = tmp_path / "foreign.pt"
+    torch.save({"weights": torch.zeros(2)}, foreign)
+    message = (
+        f"checkpoint {foreign}: is not an mdrlbt checkpoint (no format 'mdrlbt-rl-checkpoint')"
+    )
+    with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
+        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), foreign)
+
+
+def _nan_batch(size: int) -> Transitions:
+    rewards = np.zeros(size, dtype=np.float32)
+    rewards[3] = np.nan
+    return Transitions(
+        slots=np.zeros(size, dtype=np.int64),
+        obs=np.zeros((size, 4), dtype=np.float32),
+        actions=np.zeros(size, dtype=np.int64),
+        rewards=rewards,
+        steps=np.ones(size, dtype=np.float32),
+        terminated=np.zeros(size, dtype=bool),
+        truncated=np.zeros(size, dtype=bool),
+        next_obs=np.zeros((size, 4), dtype=np.float32),
+        log_probs=np.full(size, np.log(0.5), dtype=np.float32),
+    )
+
+
+def test_nan_loss_stops_training_and_keeps_the_previous_checkpoint(tmp_path: Path) -> None:
+    learner = _trained(SETTINGS, seed=0, steps=128)
+    path = save_checkpoint(learner, tmp_path / "brain.pt")
+    saved = path.read_bytes()
+    before = [p.detach().clone() for p in learner.network.parameters()]
+    learner.record(_nan_batch(64))
+    message = (
+        "value loss is nan at update 3; training stopped before the optimizer applied it "
+        "(check rewards and observations for NaN/inf, or lower the learning rate)"
+    )
+    with pytest.raises(TrainingDiverged, match=f"^{re.escape(message)}$"):
+        learner.update()
+    assert path.read_bytes() == saved
+    for got, expected in zip(learner.network.parameters(), before, strict=True):
+        torch.testing.assert_close(got, expected, rtol=0, atol=0)
