@@ -24,7 +24,7 @@ from typing import Any
 from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
-from mdrlbt.learning.runtime import CopyLearning, Goal
+from mdrlbt.learning.runtime import CopyLearning, Goal, LearningNode
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,7 +52,7 @@ class LearnSettings:
         return cls(**values)
 
 
-class Learn(ActionNode):
+class Learn(LearningNode, ActionNode):
     __slots__ = ("settings", "brain_ref", "slot", "goal_ref", "decisions")
     learns_actions = True
 

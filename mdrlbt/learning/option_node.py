@@ -33,9 +33,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from mdrlbt.bt.node import ControlNode
-from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind
-from mdrlbt.learning.runtime import CopyLearning, LearningRuntime, subtree_learns
+from mdrlbt.learning.runtime import CopyLearning, LearningNode, LearningRuntime, subtree_learns
 
 MODES = ("step", "order")
 
@@ -65,7 +65,7 @@ class OptionSettings:
         return settings
 
 
-class LearningComposite(ControlNode):
+class LearningComposite(LearningNode, ControlNode):
     __slots__ = (
         "settings",
         "brain_ref",
@@ -172,8 +172,6 @@ class LearningComposite(ControlNode):
             return self._end(brain, child_status)
         if not self.available.any():
             return self._end(brain, self.all_done)
-        if child_status is SKIPPED:
-            self.halt_child(index)
         return None
 
     def _end(self, brain: Brain, status: Status) -> Status:

@@ -67,8 +67,15 @@ class CopyLearning:
     index: int
 
 
-class AttachedNode(Protocol):
-    def attach(self, learning: CopyLearning) -> None: ...
+class LearningNode:
+    """Mixin of the learning node classes: ``attach`` binds a node to its brain once."""
+
+    __slots__ = ()
+    learns_actions = False
+    """True for learning action nodes (their rewards fill the copy's ledger)."""
+
+    def attach(self, learning: CopyLearning) -> None:
+        raise NotImplementedError
 
 
 def learning_of(tree: Tree) -> CopyLearning:
@@ -81,10 +88,10 @@ def learning_of(tree: Tree) -> CopyLearning:
     return learning
 
 
-def learning_nodes(tree: Tree) -> Iterator[AttachedNode]:
+def learning_nodes(tree: Tree) -> Iterator[LearningNode]:
     for node in tree.nodes:
-        if hasattr(node, "attach"):
-            yield node  # type: ignore[misc]
+        if isinstance(node, LearningNode):
+            yield node
 
 
 def attach_tree(tree: Tree) -> int:
@@ -104,7 +111,7 @@ def subtree_learns(node: TreeNode) -> bool:
     stack = [node]
     while stack:
         current = stack.pop()
-        if getattr(current, "learns_actions", False):
+        if isinstance(current, LearningNode) and current.learns_actions:
             return True
         stack.extend(current.children)
     return False

@@ -105,18 +105,20 @@ def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[
 
 def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file."""
-    from mdrlbt.sim.world import World
+    from mdrlbt.sim.tree_checks import check_scenario_names, missing_scenario, unknown_scenario
+    from mdrlbt.sim.world import World, scenario_names
 
     doc = load_document(str(tree_path))
     blueprint = compile_tree(doc, learning_registry())
+    valid = scenario_names()
     if doc.scenario is None:
-        raise _error(
-            doc.pos,
-            "the tree names no scenario",
-            "add 'scenario: fire_rescue_1' (or another scenario) at the top of the file",
-            "scenario.missing",
-        )
+        raise DiagnosticError([missing_scenario(doc, valid)])
+    if doc.scenario not in valid and not Path(doc.scenario).exists():
+        raise DiagnosticError([unknown_scenario(doc, valid)])
     sim = SimWorld(World(doc.scenario, n_envs, seed=seed))
+    problems = check_scenario_names(doc, sim.world.rules, sim.world.config.scenario)
+    if problems:
+        raise DiagnosticError(problems)
     check_goals(doc, sim)
     return Prepared(doc, blueprint, brain_specs(doc, blueprint, sim), sim)
 
