@@ -37,9 +37,14 @@ def eval_command(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.evaluate import evaluate
+    from mdrlbt.evaluate import EvalSummary, copies_for, prepare
     from mdrlbt.report import plot_distributions, summary_json, summary_table
 
+    copies = copies_for(episodes, envs)
+    try:
+        run = prepare(str(tree), copies, seed)
+    except DiagnosticError as error:
+        _invalid(error.diagnostics)
     progress = Progress(
         "[progress.description]{task.description}",
         BarColumn(),
@@ -48,18 +53,10 @@ def eval_command(
         console=Console(stderr=True),
         transient=True,
     )
-    try:
-        with progress:
-            task = progress.add_task("episodes", total=episodes)
-            summary, log = evaluate(
-                str(tree),
-                episodes,
-                seed=seed,
-                envs=envs,
-                on_progress=lambda done: progress.update(task, completed=done),
-            )
-    except DiagnosticError as error:
-        _invalid(error.diagnostics)
+    with progress:
+        task = progress.add_task("episodes", total=episodes)
+        log = run.loop.run(episodes, lambda done: progress.update(task, completed=done))
+    summary = EvalSummary.of(log, str(tree), run.scenario, copies, seed)
     if as_json:
         typer.echo(summary_json(summary))
     else:

@@ -70,6 +70,9 @@ class EpisodeLog:
     times: npt.NDArray[np.float64]
     completed: npt.NDArray[np.bool_]
     """Whether every task the episode required was done."""
+    wall_contacts: npt.NDArray[np.int64]
+    violations: npt.NDArray[np.int64]
+    """(E, 3) broken rules by kind: hazard, wrong item, order (``task_rules.VIOLATIONS``)."""
 
 
 @dataclass(frozen=True)
@@ -88,6 +91,9 @@ class EvalSummary:
     time_min: float
     time_max: float
     completion_rate: float
+    wall_contacts_mean: float
+    violations_mean: float
+    """Broken rules of every kind per episode."""
 
     @classmethod
     def of(cls, log: EpisodeLog, tree: str, scenario: str, envs: int, seed: int) -> EvalSummary:
@@ -97,7 +103,8 @@ class EvalSummary:
             tree, scenario, len(s), envs, seed,
             float(s.mean()), float(s.std()), float(s.min()), float(s.max()),
             float(t.mean()), float(t.std()), float(t.min()), float(t.max()),
-            float(log.completed.mean()),
+            float(log.completed.mean()), float(log.wall_contacts.mean()),
+            float(log.violations.sum(axis=1).mean()),
         )  # fmt: skip
 
     def as_json(self) -> dict[str, Any]:
@@ -116,6 +123,10 @@ class PlainTicker:
         for copy in copies.tolist():
             statuses[copy] = trees[copy].tick_once()
         return statuses
+
+
+def state_width(world: EvalWorld) -> int:
+    return int(world.state.violations.shape[1])
 
 
 def _tree_finished(statuses: npt.NDArray[np.int8]) -> npt.NDArray[np.bool_]:
@@ -166,6 +177,8 @@ class EvalLoop:
         scores = np.empty(episodes)
         times = np.empty(episodes)
         completed = np.empty(episodes, dtype=bool)
+        walls = np.empty(episodes, dtype=np.int64)
+        violations = np.empty((episodes, state_width(world)), dtype=np.int64)
         recorded = 0
         state = world.state
         while recorded < episodes:
@@ -176,6 +189,8 @@ class EvalLoop:
             scores[recorded:end] = world.scores()[ended]
             times[recorded:end] = state.time[ended]
             completed[recorded:end] = state.succeeded[ended]
+            walls[recorded:end] = state.wall_contacts[ended]
+            violations[recorded:end] = state.violations[ended]
             recorded = end
             quota[ended] -= 1
             again = ended[quota[ended] > 0]
@@ -185,7 +200,7 @@ class EvalLoop:
                 world.reset(again)
             if on_progress is not None:
                 on_progress(recorded)
-        return EpisodeLog(scores, times, completed)
+        return EpisodeLog(scores, times, completed, walls, violations)
 
 
 # ---- trees from files
@@ -229,7 +244,7 @@ def load_plain_tree(path: str) -> tuple[Any, Any]:
                     "train it with 'mdrlbt train' and evaluate its run directory (runs/NAME)",
                     code="eval-learning",
                 )
-                for node in learning
+                for node in sorted(learning, key=lambda n: (n.pos.line, n.pos.column))
             ]
         )
     valid = scenario_names()
@@ -304,6 +319,11 @@ def _prepare_run_directory(path: str, envs: int, seed: int) -> PreparedRun:
     return prepared
 
 
+def copies_for(episodes: int, envs: int) -> int:
+    """How many copies to step: ``envs``, but never more than there are episodes."""
+    return max(1, min(envs, episodes))
+
+
 def evaluate(
     path: str,
     episodes: int,
@@ -312,7 +332,7 @@ def evaluate(
     on_progress: Callable[[int], None] | None = None,
 ) -> tuple[EvalSummary, EpisodeLog]:
     """Evaluate the tree at ``path`` for exactly ``episodes`` episodes."""
-    copies = max(1, min(envs, episodes))
+    copies = copies_for(episodes, envs)
     run = prepare(path, copies, seed)
     log = run.loop.run(episodes, on_progress)
     return EvalSummary.of(log, path, run.scenario, copies, seed), log

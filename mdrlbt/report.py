@@ -36,7 +36,11 @@ def summary_table(summary: EvalSummary) -> Table:
         f"{summary.time_min:.2f}",
         f"{summary.time_max:.2f}",
     )
-    table.caption = f"completion rate {summary.completion_rate:.1%}"
+    table.caption = (
+        f"completion rate {summary.completion_rate:.1%}, per episode: "
+        f"{summary.wall_contacts_mean:.2f} wall contacts, "
+        f"{summary.violations_mean:.2f} broken rules"
+    )
     return table
 
 

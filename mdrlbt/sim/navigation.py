@@ -189,33 +189,25 @@ def segments_clear(
     walls: Walls, start: FloatArray, end: FloatArray, radius: float
 ) -> npt.NDArray[np.bool_]:
     """Whether a disc of ``radius`` sliding from each ``start`` to ``end`` (..., 2) stays
-    clear of every wall: exactly, per wall in its own frame (a segment and a box are apart
-    by more than ``radius`` when they do not cross and every endpoint-to-box and
-    corner-to-segment distance exceeds it)."""
+    clear of every wall. Each wall box is grown by ``radius`` on every side (square corners,
+    so a way passing diagonally close to a corner counts as blocked: safe for navigation)
+    and the segment is clipped against it in the wall's frame (slab test)."""
     if walls.count == 0:
         return np.ones(start.shape[:-1], dtype=bool)
     a = _to_wall_frame(walls, start)  # (..., W, 2)
-    b = _to_wall_frame(walls, end)
-    half = walls.half
-    along = b - a
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t1 = (-half - a) / along
-        t2 = (half - a) / along
+    along = _to_wall_frame(walls, end) - a
+    grown = walls.half + radius
     flat = np.abs(along) < 1e-12
-    inside_slab = np.abs(a) <= half
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse = 1.0 / np.where(flat, 1.0, along)
+        t1 = (-grown - a) * inverse
+        t2 = (grown - a) * inverse
+    inside_slab = np.abs(a) < grown
     t_low = np.where(flat, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
     t_high = np.where(flat, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
     entry = np.maximum(t_low.max(axis=-1), 0.0)
     leave = np.minimum(t_high.min(axis=-1), 1.0)
-    crosses = entry <= leave
-    ends = np.minimum(_box_distance(a, half), _box_distance(b, half))
-    corners = half[:, None, :] * _CORNER_SIGNS  # (W, 4, 2)
-    length2 = np.maximum((along * along).sum(axis=-1), 1e-12)[..., None]
-    t = ((corners - a[..., None, :]) * along[..., None, :]).sum(axis=-1) / length2
-    nearest = a[..., None, :] + np.clip(t, 0.0, 1.0)[..., None] * along[..., None, :]
-    corner_gap = np.linalg.norm(nearest - corners, axis=-1).min(axis=-1)
-    apart = ~crosses & (np.minimum(ends, corner_gap) > radius)
-    return apart.all(axis=-1)
+    return (entry > leave).all(axis=-1)
 
 
 def _to_wall_frame(walls: Walls, points: FloatArray) -> FloatArray:
@@ -223,8 +215,3 @@ def _to_wall_frame(walls: Walls, points: FloatArray) -> FloatArray:
     x = offset[..., 0] * walls.cos + offset[..., 1] * walls.sin
     y = -offset[..., 0] * walls.sin + offset[..., 1] * walls.cos
     return np.stack([x, y], axis=-1)
-
-
-def _box_distance(local: FloatArray, half: FloatArray) -> FloatArray:
-    outside = np.maximum(np.abs(local) - half, 0.0)
-    return np.hypot(outside[..., 0], outside[..., 1])

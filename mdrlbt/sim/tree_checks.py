@@ -4,7 +4,9 @@ ports, not scenarios, so this runs where a world is built: ``mdrlbt eval``, ``re
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
+from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
@@ -53,8 +55,7 @@ def check_scenario_names(doc: TreeDocument, rules: TaskRules, scenario: str) -> 
             problems.append(
                 Diagnostic(
                     attribute.pos,
-                    f"{node.kind}: {port} {attribute.value!r} is not a {port} of scenario "
-                    f"{scenario}",
+                    f"{node.kind}: {port} {attribute.value!r} is not in scenario {scenario}",
                     hint,
                     code="scenario-name",
                 )
@@ -71,10 +72,26 @@ def missing_scenario(doc: TreeDocument, valid: list[str]) -> Diagnostic:
     )
 
 
+_SCENARIO_VALUE = re.compile(r"""^\s*scenario\s*:\s*|\bscenario\s*=\s*["']""")
+
+
+def _scenario_pos(doc: TreeDocument) -> SourcePos:
+    """Where the scenario's name is written (the document model keeps no position for it)."""
+    try:
+        lines = Path(doc.path).read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        return doc.pos
+    for number, line in enumerate(lines, start=1):
+        found = _SCENARIO_VALUE.search(line)
+        if found:
+            return SourcePos(doc.pos.file, number, found.end() + 1)
+    return doc.pos
+
+
 def unknown_scenario(doc: TreeDocument, valid: list[str]) -> Diagnostic:
     name = doc.scenario or ""
     return Diagnostic(
-        SourcePos(doc.pos.file, doc.pos.line, doc.pos.column),
+        _scenario_pos(doc),
         f"unknown scenario {name!r}",
         did_you_mean(name, valid),
         code="scenario",
