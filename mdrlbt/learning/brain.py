@@ -143,6 +143,7 @@ class Brain:
         self._world_rows = np.zeros((slots, self.world_obs_size), dtype=np.float32)
         self._obs_rows = np.zeros((slots, self.obs_size), dtype=np.float32)
         self._reward_scratch = np.zeros(slots, dtype=np.float64)
+        self._onset_scratch = np.zeros(slots, dtype=np.float64)
         self.staging = Staging(slots, self.obs_size, self.space)
         self.plans = Plans(slots, self.obs_size, actions) if self.kind is BrainKind.OPTION else None
 
@@ -317,13 +318,16 @@ class Brain:
         self.pending_steps += self.pending
         if self.kind is not BrainKind.ACTION:
             return
-        reward = self._reward_scratch
-        np.multiply(self.wall_penalty, wall_contacts[self.slot_copy], out=reward)
+        reward, onsets = self._reward_scratch, self._onset_scratch
+        np.take(wall_contacts, self.slot_copy, out=onsets)
+        np.multiply(self.wall_penalty, onsets, out=reward)
+        np.take(rule_breaks, self.slot_copy, out=onsets)
+        onsets *= self.rule_penalty
+        reward += onsets
         reward += self.per_step
-        reward += self.rule_penalty * rule_breaks[self.slot_copy]
         reward *= self.pending
         self.pending_reward += reward
-        self.ledger += np.bincount(self.slot_copy, reward, minlength=self.ledger.shape[0])
+        np.add.at(self.ledger, self.slot_copy, reward)
 
     # -- learning -------------------------------------------------------------------------
     def flush(self) -> None:

@@ -93,6 +93,8 @@ class EpisodeRunner:
         self.episode_steps = np.zeros(world.n_envs, dtype=np.int64)
         self._walls = world.wall_contacts().astype(np.float64)
         self._rules = world.rule_breaks().astype(np.float64)
+        self._wall_onsets = np.zeros(world.n_envs)
+        self._rule_onsets = np.zeros(world.n_envs)
         self.total_steps = 0
 
     def step(self) -> EpisodeResults | None:
@@ -108,10 +110,11 @@ class EpisodeRunner:
             answerer.answer()
         world.set_actions(self.action_out)
         world.step()
-        walls = world.wall_contacts().astype(np.float64)
-        rules = world.rule_breaks().astype(np.float64)
-        wall_onsets, rule_onsets = walls - self._walls, rules - self._rules
-        self._walls, self._rules = walls, rules
+        wall_onsets, rule_onsets = self._wall_onsets, self._rule_onsets
+        np.subtract(world.wall_contacts(), self._walls, out=wall_onsets)
+        np.subtract(world.rule_breaks(), self._rules, out=rule_onsets)
+        self._walls += wall_onsets
+        self._rules += rule_onsets
         for brain in self.brains:
             brain.after_world_step(wall_onsets, rule_onsets)
         self.episode_steps += 1
