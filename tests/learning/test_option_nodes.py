@@ -18,6 +18,7 @@ from learning_fakes import (
 )
 
 from mdrlbt.bt.sequences import Sequence
+from mdrlbt.bt.timing import Timeout
 from mdrlbt.learning.brain import BrainKind
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.rl.transitions import ActionSpace
@@ -164,3 +165,20 @@ def test_an_option_inside_an_option_decides_both_in_one_step() -> None:
         assert abs(order.index(0) - order.index(1)) == 1  # the inner option's jobs run together
     outer_learner = run.brains["outer"].learner
     assert outer_learner.column("terminated").tolist().count(True) == 2
+
+
+def test_timeout_over_an_option_truncates_its_open_decision() -> None:
+    world = LineWorld(1, [5, -5, 9])
+    option = Spec(LearningSequence, {"brain": "planner", "time_reward": -1.0}, walks())
+    tree = Spec(Timeout, {"msec": 3000}, [option])
+    brains = {"planner": (PLANNER, BrainKind.OPTION, ActionSpace(True, 3))}
+    run = session(world, tree, brains, {"planner": line_observer(world)}, learners=recording())
+    for _ in range(4):  # decisions at t = 0; the Timeout fires at t = 3 s
+        run.runner.step()
+    learner = run.brains["planner"].learner
+    assert learner.column("truncated").tolist() == [True]
+    assert learner.column("terminated").tolist() == [False]
+    assert learner.column("steps").tolist() == [3.0]
+    assert learner.column("rewards").tolist() == [0.0]  # the child never finished
+    # the bootstrap state is the one at the halt: position 3 units along, no child finished
+    assert learner.column("next_obs")[0, -3:].tolist() == [1.0, 1.0, 1.0]
