@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from mdrlbt.dsl.model import TreeDocument
 
 COMMAND_MODULES = (
+    "mdrlbt.cli_sim",
     "mdrlbt.commands.train",
     "mdrlbt.commands.evaluate",
     "mdrlbt.commands.render",

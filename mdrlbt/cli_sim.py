@@ -22,7 +22,9 @@ def _invalid(diagnostics: list) -> NoReturn:
 
 
 def eval_command(
-    tree: Annotated[Path, typer.Argument(help="A tree file, or a training run directory.")],
+    tree: Annotated[
+        Path, typer.Argument(help="A tree file, or a training run directory.", metavar="TREE")
+    ],
     episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
     envs: Annotated[int, typer.Option("--envs", min=1, help="Copies stepped together.")] = 256,
@@ -66,7 +68,7 @@ def eval_command(
 
 
 def render_command(
-    tree: Annotated[Path, typer.Argument(help="A tree file.")],
+    tree: Annotated[Path, typer.Argument(help="A tree file.", metavar="TREE")],
     out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("episode.gif"),
     seed: Annotated[int, typer.Option("--seed", help="Seed of the episode's placement.")] = 0,
 ) -> None:

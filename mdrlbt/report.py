@@ -16,10 +16,7 @@ if TYPE_CHECKING:
 def summary_table(summary: EvalSummary) -> Table:
     from rich.table import Table
 
-    table = Table(
-        title=f"{summary.tree} on {summary.scenario}: {summary.episodes} episodes "
-        f"({summary.envs} copies, seed {summary.seed})"
-    )
+    table = Table(title=f"{summary.tree} on {summary.scenario}", min_width=72)
     for column in ("", "mean", "std", "min", "max"):
         table.add_column(column, justify="left" if not column else "right")
     table.add_row(
@@ -37,7 +34,8 @@ def summary_table(summary: EvalSummary) -> Table:
         f"{summary.time_max:.2f}",
     )
     table.caption = (
-        f"completion rate {summary.completion_rate:.1%}, per episode: "
+        f"{summary.episodes} episodes ({summary.envs} copies, seed {summary.seed}); "
+        f"completion rate {summary.completion_rate:.1%}; per episode: "
         f"{summary.wall_contacts_mean:.2f} wall contacts, "
         f"{summary.violations_mean:.2f} broken rules"
     )

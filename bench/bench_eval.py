@@ -1,0 +1,73 @@
+"""Evaluation speed of the hand-written BT (trees/exp1_bt.yaml) against the physics floor.
+
+Both sides use the same ``World`` of N copies of fire_rescue_1:
+
+- floor: per decision, the batch's physics substeps (``Batch.step(nstep=substeps)``) and
+  one ray fan for every copy (``World.observe_rays``): what any controller pays at least;
+- eval: the evaluation loop's steady state: tick every copy's tree, answer the MoveTo
+  requests (``Navigator``), step the world (physics, movers, rules), restart copies whose
+  episode ended (new tree instance, re-placement).
+
+Rounds alternate between the two; the medians of env-decisions per second are printed with
+their ratio (eval / floor). The machine is shared: run it a few times.
+
+Run: ``python bench/bench_eval.py [--envs N] [--steps S] [--rounds R]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+from mdrlbt.evaluate import PreparedRun, prepare
+
+TREE = str(Path(__file__).resolve().parents[1] / "trees" / "exp1_bt.yaml")
+
+
+def floor_round(run: PreparedRun, steps: int) -> float:
+    world = run.world
+    substeps = world.config.substeps
+    start = time.perf_counter()
+    for _ in range(steps):
+        world.batch.step(nstep=substeps)
+        world.observe_rays()
+    return steps * world.n_envs / (time.perf_counter() - start)
+
+
+def eval_round(run: PreparedRun, steps: int) -> float:
+    loop, world = run.loop, run.world
+    start = time.perf_counter()
+    for _ in range(steps):
+        ended = loop.step()
+        if len(ended):
+            loop.restart(ended)
+            world.reset(ended)
+    return steps * world.n_envs / (time.perf_counter() - start)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--envs", type=int, default=256)
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--rounds", type=int, default=7)
+    args = parser.parse_args()
+    floor_run = prepare(TREE, args.envs, seed=0)
+    eval_run = prepare(TREE, args.envs, seed=0)
+    eval_round(eval_run, 20)  # warm-up: first placements, first instances
+    floors, evals = [], []
+    for _ in range(args.rounds):
+        floors.append(floor_round(floor_run, args.steps))
+        evals.append(eval_round(eval_run, args.steps))
+    floor, evaluated = statistics.median(floors), statistics.median(evals)
+    print(f"envs {args.envs}, {args.steps} decisions per round, {args.rounds} rounds (medians)")
+    print(f"physics floor (step + rays): {floor:12,.0f} env-decisions/s")
+    print(f"eval exp1_bt               : {evaluated:12,.0f} env-decisions/s")
+    print(f"ratio eval / floor         : {evaluated / floor:12.1%}")
+    spread = (max(evals) - min(evals)) / evaluated
+    print(f"spread of eval rounds      : {spread:12.0%} of the median")
+
+
+if __name__ == "__main__":
+    main()
