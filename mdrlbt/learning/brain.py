@@ -187,11 +187,15 @@ class Brain:
             return self._request_slots[:0]
         slots = self._request_slots[:count]
         keep = ~self._cancelled[slots]
+        # An option may ask again in this control step once answered (its next child may end
+        # at once); an action node asks once per step. Cancelled rows are forgotten.
+        self.requested_tick[slots] = -1
         if not keep.all():
             slots = slots[keep]
         masks = self._request_masks[:count][keep] if self.kind is BrainKind.OPTION else None
         plan_rows = self._request_plan[:count][keep]
-        self.requested_tick[slots] = -1 if self.kind is BrainKind.OPTION else self.tick_id
+        if self.kind is BrainKind.ACTION:
+            self.requested_tick[slots] = self.tick_id
         obs = self._observe(slots, masks)
         self._close_open(slots, obs, masks)
         if plan_rows.any():
