@@ -76,6 +76,9 @@ def load_learner_state(learner: Any, state: dict[str, Any], path: Path, brain: s
     missing = sorted(set(modules) - set(saved))
     if missing:
         raise CheckpointError(path, f"brain {brain!r} lacks {', '.join(missing)}")
+    for name, part in modules.items():
+        if isinstance(part, torch.nn.Module):
+            _check_shapes(part, saved[name], path, f"{brain}.{name}")
     try:
         for name, part in modules.items():
             part.load_state_dict(saved[name])
@@ -95,6 +98,23 @@ def load_learner_state(learner: Any, state: dict[str, Any], path: Path, brain: s
         learner.generator.set_state(state["generator"])
     if "buffer" in state:
         _load_buffer(learner.buffer, state["buffer"])
+
+
+def _check_shapes(module: torch.nn.Module, saved: Any, path: Path, label: str) -> None:
+    """Name the first tensor whose shape differs (a brain trained with other sizes)."""
+    if not isinstance(saved, dict):
+        raise CheckpointError(path, f"{label} is not a set of weights")
+    for key, here in module.state_dict().items():
+        there = saved.get(key)
+        if not isinstance(there, torch.Tensor):
+            raise CheckpointError(path, f"{label} has no {key}")
+        if tuple(there.shape) != tuple(here.shape):
+            raise CheckpointError(
+                path,
+                f"{label}.{key} has shape {tuple(there.shape)} there but "
+                f"{tuple(here.shape)} in this tree (observations, actions or "
+                "network_settings differ)",
+            )
 
 
 def _load_buffer(buffer: Any, state: dict[str, Any]) -> None:

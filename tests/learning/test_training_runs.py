@@ -229,3 +229,17 @@ def test_brain_spaces_the_scenario_lacks_are_reported(
         train(path, 40, tmp_path / "run", **RUN)
     assert str(caught.value) == f"{path}:{message}"
     assert not (tmp_path / "run").exists()
+
+
+def test_init_from_a_brain_of_other_sizes_names_the_mismatch(tree: Path, tmp_path: Path) -> None:
+    train(tree, 40, tmp_path / "pre", **RUN)
+    wider = TREE.replace("hidden_units: 16", "hidden_units: 24")
+    path = tmp_path / "wider.yaml"
+    path.write_text(wider)
+    checkpoint = latest_checkpoint(tmp_path / "pre")
+    message = (
+        f"checkpoint {checkpoint}: navigator.network.layers.0.weight has shape (2, 11, 16) "
+        "there but (2, 11, 24) in this tree (observations, actions or network_settings differ)"
+    )
+    with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
+        train(path, 40, tmp_path / "run", init_from=tmp_path / "pre", **RUN)
