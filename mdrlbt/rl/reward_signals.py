@@ -50,7 +50,7 @@ class Curiosity(nn.Module):
     ) -> tuple[torch.Tensor, torch.Tensor]:
         encoding, next_encoding = self.encoder(obs), self.encoder(next_obs)
         predicted = self.forward_model(torch.cat([encoding, self._action_input(actions)], -1))
-        forward_error = 0.5 * (predicted - next_encoding.detach()).pow(2).sum(-1)
+        forward_error = 0.5 * (predicted - next_encoding).pow(2).sum(-1)
         inverse_out = self.inverse(torch.cat([encoding, next_encoding], -1))
         if self.space.discrete:
             inverse_error = functional.cross_entropy(inverse_out, actions, reduction="none")
