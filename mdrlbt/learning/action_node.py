@@ -19,12 +19,11 @@ predicate and its object (``reach`` ``victim``); the world resolves them to a ``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
-from mdrlbt.learning.runtime import CopyLearning, Goal, LearningNode
+from mdrlbt.learning.runtime import CopyLearning, Goal, LearningNode, constant_ports
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,11 +43,7 @@ class LearnSettings:
 
     @classmethod
     def from_ports(cls, node: ActionNode) -> LearnSettings:
-        values: dict[str, Any] = {}
-        for name in cls.__dataclass_fields__:
-            handle = node.ports.get(name)
-            if handle is not None:
-                values[name] = handle.get()
+        values = constant_ports(node, cls.__dataclass_fields__)
         return cls(**values)
 
 

@@ -28,14 +28,20 @@ requests in one batch per brain and re-ticks those trees within the same control
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind
-from mdrlbt.learning.runtime import CopyLearning, LearningNode, LearningRuntime, subtree_learns
+from mdrlbt.learning.runtime import (
+    CopyLearning,
+    LearningNode,
+    LearningRuntime,
+    constant_ports,
+    subtree_learns,
+)
 
 MODES = ("step", "order")
 
@@ -52,11 +58,7 @@ class OptionSettings:
 
     @classmethod
     def from_ports(cls, node: ControlNode) -> OptionSettings:
-        values: dict[str, Any] = {}
-        for name in cls.__dataclass_fields__:
-            handle = node.ports.get(name)
-            if handle is not None:
-                values[name] = handle.get()
+        values = constant_ports(node, cls.__dataclass_fields__)
         settings = cls(**values)
         if settings.mode not in MODES:
             raise ValueError(

@@ -7,12 +7,13 @@ and goal up once, when ``attach`` binds the tree, never while ticking.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from mdrlbt.bt.ports import Constant
 from mdrlbt.learning.observers import Observer
 
 if TYPE_CHECKING:
@@ -76,6 +77,20 @@ class LearningNode:
 
     def attach(self, learning: CopyLearning) -> None:
         raise NotImplementedError
+
+
+def constant_ports(node: TreeNode, names: Iterable[str]) -> dict[str, Any]:
+    """The values of ``node``'s ports among ``names``, read once at build time: a learning
+    node's brain, goal and reward constants cannot come from the blackboard."""
+    values: dict[str, Any] = {}
+    for name in names:
+        handle = node.ports.get(name)
+        if handle is None:
+            continue
+        if not isinstance(handle, Constant):
+            raise ValueError(f"{node.label}: port '{name}' must be a value, not a blackboard entry")
+        values[name] = handle.get()
+    return values
 
 
 def learning_of(tree: Tree) -> CopyLearning:

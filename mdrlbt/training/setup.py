@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mdrlbt.bt.ports import blackboard_key
 from mdrlbt.bt.registry import Registry, default_registry
 from mdrlbt.compiler import Blueprint, compile_tree
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
@@ -119,18 +120,31 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     problems = check_scenario_names(doc, sim.world.rules, sim.world.config.scenario)
     if problems:
         raise DiagnosticError(problems)
-    check_goals(doc, sim)
+    check_learning_nodes(doc, sim)
     return Prepared(doc, blueprint, brain_specs(doc, blueprint, sim), sim)
 
 
-def check_goals(doc: TreeDocument, sim: SimWorld) -> None:
-    """Every ``Learn`` node's goal must be one the scenario has."""
+def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:
+    """Learning nodes take their settings as values (not blackboard entries), and every
+    ``Learn`` node's goal must be one the scenario has."""
     goals = GoalFactory(sim)
     problems: list[Diagnostic] = []
     stack = list(doc.trees.values())
     while stack:
         node = stack.pop()
         stack.extend(node.children)
+        if node.kind not in LEARNING_CLASSES:
+            continue
+        for name, attribute in node.attrs.items():
+            if name != "name" and blackboard_key(attribute.value) is not None:
+                problems.append(
+                    Diagnostic(
+                        attribute.pos,
+                        f"{node.kind}: port '{name}' must be a value, not a blackboard entry",
+                        "learning nodes read their settings once, when the tree is built",
+                        "learning.constant",
+                    )
+                )
         if node.kind != "Learn":
             continue
         predicate, target = node.attr("goal") or "", node.attr("target") or ""

@@ -243,3 +243,14 @@ def test_init_from_a_brain_of_other_sizes_names_the_mismatch(tree: Path, tmp_pat
     )
     with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
         train(path, 40, tmp_path / "run", init_from=tmp_path / "pre", **RUN)
+
+
+def test_learning_settings_from_the_blackboard_are_refused(tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(TREE.replace("max_steps: 20}", 'max_steps: "{limit}"}', 1))
+    with pytest.raises(DiagnosticError) as caught:
+        train(path, 40, tmp_path / "run", **RUN)
+    assert str(caught.value) == (
+        f"{path}:21:64: error: Learn: port 'max_steps' must be a value, not a blackboard "
+        "entry (learning nodes read their settings once, when the tree is built)"
+    )
