@@ -35,6 +35,8 @@ PATH_MARGIN = 0.08
 """Metres between the agent's rim and a wall along a straight way it takes."""
 AVOID_MARGIN = 0.5
 """Metres added to a rule's radius around an object to keep away from."""
+SIDE_TOLERANCE = 0.1
+"""Sine of the angle below which a way heads straight at a zone's centre."""
 _GRIDS: dict[tuple[str, float], NavGrid] = {}
 
 
@@ -61,6 +63,8 @@ class Navigator:
         self.requested = np.zeros(n, dtype=bool)
         self.goal = np.zeros(n, dtype=np.intp)
         self.unreachable = np.zeros(n, dtype=bool)
+        self.detour_side = np.ones(n)
+        """+1: pass zones keeping them on the right (counterclockwise), -1: on the left."""
         self.path_radius = world.config.agent.radius + PATH_MARGIN
         self._task_radius = self._rule_radii()
 
@@ -172,8 +176,12 @@ class Navigator:
         d = agent_gap[hit, zone]
         to_centre = -from_centre[hit, zone] / d[:, None]
         ahead = way[hit]
-        side = np.sign(to_centre[:, 0] * ahead[:, 1] - to_centre[:, 1] * ahead[:, 0])
-        side[side == 0] = 1.0
+        cross = to_centre[:, 0] * ahead[:, 1] - to_centre[:, 1] * ahead[:, 0]
+        # nearly head-on, keep the side chosen before (else noise flips it every step)
+        decided = np.abs(cross) > SIDE_TOLERANCE * np.hypot(ahead[:, 0], ahead[:, 1])
+        copies = rows[hit]
+        side = np.where(decided, np.sign(cross), self.detour_side[copies])
+        self.detour_side[copies] = side
         spread = np.arcsin(np.clip(r / d, 0.0, 1.0)) * side
         cos, sin = np.cos(spread), np.sin(spread)
         x, y = to_centre[:, 0], to_centre[:, 1]

@@ -74,8 +74,9 @@ SCENARIO_NODE_TYPES = (
         Category.ACTION,
         (_OBJECT,),
         factory=_lazy("MoveTo"),
-        description="Scripted navigation to the object (the hand-written BT baseline); "
-        "Running until reached, Failure if it vanishes.",
+        description="Scripted navigation to the object around the walls, keeping out of "
+        "zones the rules forbid (the hand-written BT baseline); Running while moving, "
+        "Success when reached, Failure if absent or unreachable.",
     ),
 )
 

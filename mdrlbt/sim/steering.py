@@ -27,7 +27,10 @@ FORWARD, BACKWARD, TURN_LEFT, TURN_RIGHT = range(4)
 class SteeringGains:
     top_speed: float = 2.6
     """m/s wanted toward the aim (the agent's terminal speed is about 3 m/s)."""
-    velocity_gain: float = 1.5
+    velocity_gain: float = 3.0
+    approach_gain: float = 2.5
+    """1/s: within ``top_speed / approach_gain`` metres the wanted speed falls with the
+    distance (0: always top speed), so that a close goal is not orbited."""
     align: float = 0.3
     """Radians within which the agent thrusts rather than turns."""
     yaw_lag: float = 0.35
@@ -49,7 +52,10 @@ def steer(
     velocities (R, 3: vx, vy, yaw rate), aim points (R, 2)."""
     to_aim = aim - xy
     distance = np.maximum(np.hypot(to_aim[:, 0], to_aim[:, 1]), 1e-9)
-    wanted = to_aim * (gains.top_speed / distance)[:, None]
+    speed = gains.top_speed
+    if gains.approach_gain > 0.0:
+        speed = np.minimum(speed, gains.approach_gain * distance)
+    wanted = to_aim * (speed / distance)[:, None]
     force = wanted + gains.velocity_gain * (wanted - velocity[:, :2])
     force_heading = np.arctan2(force[:, 1], force[:, 0])
     error = _wrap(force_heading - yaw - velocity[:, 2] * gains.yaw_lag)

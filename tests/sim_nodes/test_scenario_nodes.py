@@ -146,3 +146,22 @@ def test_an_unknown_name_met_while_ticking_says_what_is_valid(
     )
     with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
         _one_node(tmp_path, world2, "TaskDone: {task: nothing}")
+
+
+def test_move_to_goes_around_a_fire_it_may_not_approach(tmp_path: Path) -> None:
+    world = World("fire_rescue_2", 1, seed=0)
+    fire, victim = world.object_index("fire"), world.object_index("victim")
+    world.pose_agent(0, (-5.0, 0.0))
+    world.move_object(0, fire, (0.0, 0.0))
+    world.move_object(0, victim, (5.0, 0.0))
+    world.move_object(0, world.object_index("extinguisher"), (-6.0, -6.0))
+    world.move_object(0, world.object_index("criminal"), (6.0, 6.0))
+    copies = Copies(world, tree_file(tmp_path, "fire_rescue_2", "  MoveTo: {object: victim}\n"))
+    closest, steps, status = np.inf, 0, "RUNNING"
+    while status == "RUNNING" and steps < 200:
+        status = copies.control_step()[0]
+        closest = min(closest, float(np.hypot(*world.agent_xy[0])))
+        steps += 1
+    assert status == "SUCCESS" and world.state.done[0, world.task_index("save_victim")]
+    assert closest > world.config.rules.hazard_radius
+    assert world.state.violations[0].tolist() == [0, 0, 0]
