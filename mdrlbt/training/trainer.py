@@ -130,6 +130,7 @@ def train(
     next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}
     last: Path | None = None
+    started = runner.total_steps
     with _catch_interrupt() as stop:
         while runner.total_steps < steps and not stop.requested:
             results = runner.step()
@@ -143,6 +144,9 @@ def train(
             if runner.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
                 last = _checkpoint(session, prepared, run_dir, tally.total)
+    logged = row["steps"] if row else started
+    if runner.total_steps > logged:
+        row = metrics.write(runner.total_steps, tally)
     if last is None or last != checkpoint_path(run_dir, runner.total_steps):
         last = _checkpoint(session, prepared, run_dir, tally.total)
     metrics.close()
