@@ -132,8 +132,13 @@ class ActorCritic(EnsembleMLP):
         return out[0, :, : self.action_size], out[1, :, : self.value_heads]
 
 
-def polyak_update(target: nn.Module, source: nn.Module, tau: float) -> None:
-    """``target <- (1 - tau) target + tau source`` over all parameters at once."""
-    with torch.no_grad():
-        target_params = list(target.parameters())
-        torch._foreach_lerp_(target_params, list(source.parameters()), tau)
+class PolyakAverager:
+    """``target <- (1 - tau) target + tau source`` over all parameters in one foreach call."""
+
+    def __init__(self, target: nn.Module, source: nn.Module) -> None:
+        self.target = list(target.parameters())
+        self.source = list(source.parameters())
+
+    def __call__(self, tau: float) -> None:
+        with torch.no_grad():
+            torch._foreach_lerp_(self.target, self.source, tau)

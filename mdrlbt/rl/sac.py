@@ -19,7 +19,7 @@ import torch
 from torch import nn
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic, polyak_update
+from mdrlbt.rl.networks import PolyakAverager, SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import squashed_gaussian_sample
 from mdrlbt.rl.transitions import ActionSpace, Decision
@@ -37,7 +37,14 @@ class SAC(OffPolicyLearner):
         self.critic = TwinCritic(obs_size + space.size, 1, net)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
         self.optimizer = self.make_optimizer(self.actor, self.critic)
+        self.update_targets = PolyakAverager(self.critic_target, self.critic)
         self.target_entropy = -float(space.size)
+        self.critic_parameters = list(self.critic.parameters())
+
+    def _critic_grad(self, enabled: bool) -> None:
+        """Freeze the critic while the actor's loss goes through it (gradients reach ã only)."""
+        for parameter in self.critic_parameters:
+            parameter.requires_grad = enabled
 
     def act(
         self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
@@ -68,13 +75,13 @@ class SAC(OffPolicyLearner):
         q = self.critic(torch.cat([batch.obs, batch.actions], -1)).squeeze(-1)
         critic_loss = 0.5 * (q - target).pow(2).mean(-1).sum()
 
-        self.critic.requires_grad_(False)
+        self._critic_grad(False)
         q_pi = self.critic(torch.cat([batch.obs, actions_pi], -1)).min(0).values.squeeze(-1)
-        self.critic.requires_grad_(True)
+        self._critic_grad(True)
         actor_loss = (alpha * log_pi - q_pi).mean()
         losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
         values = self.step(losses, self.optimizer)
-        polyak_update(self.critic_target, self.critic, self.hp.tau)
+        self.update_targets(self.hp.tau)
         return {**values, "alpha": float(alpha)}
 
     def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:

@@ -18,7 +18,7 @@ import torch
 from torch import nn
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.networks import TwinCritic, mlp, polyak_update
+from mdrlbt.rl.networks import PolyakAverager, TwinCritic, mlp
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import categorical_log_prob, gumbel_max_sample, masked_logits
 from mdrlbt.rl.transitions import ActionSpace, Decision
@@ -36,6 +36,7 @@ class DiscreteSAC(OffPolicyLearner):
         self.critic = TwinCritic(obs_size, space.size, net)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
         self.optimizer = self.make_optimizer(self.actor, self.critic)
+        self.update_targets = PolyakAverager(self.critic_target, self.critic)
 
     def act(
         self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
@@ -75,7 +76,7 @@ class DiscreteSAC(OffPolicyLearner):
         actor_loss = (pi * (alpha * log_pi - min_q)).sum(-1).mean()
         losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
         values = self.step(losses, self.optimizer)
-        polyak_update(self.critic_target, self.critic, self.hp.tau)
+        self.update_targets(self.hp.tau)
         return {**values, "alpha": float(alpha)}
 
     def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
