@@ -24,6 +24,12 @@ in BT.CPP. To read a shared tree file without letting it read anything else on t
 an include must be a relative path, and the file it names (symbolic links resolved) must lie
 inside the directory of the file given on the command line (or ``include_root``). A file
 included twice is read once; an include cycle is reported at the include that closes it.
+
+Comments: those before an element (:mod:`mdrlbt.dsl.xml_reader`) go to the node it is, to
+the root node of a ``<BehaviorTree>``, to the brain of a ``<Brain>`` (with those inside
+it), to ``TreeDocument.comments`` under ``mdrlbt`` for ``<root>``, ``brains`` for
+``<Brains>`` and ``node_models`` for ``<TreeNodesModel>`` (with those inside it). Comments
+at an ``<include>`` are dropped.
 """
 
 from __future__ import annotations
@@ -31,12 +37,19 @@ from __future__ import annotations
 import os
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePos
-from mdrlbt.dsl.model import FORMAT_VERSION, Attribute, BrainDoc, NodeDoc, TreeDocument
+from mdrlbt.dsl.model import (
+    END_COMMENTS,
+    FORMAT_VERSION,
+    Attribute,
+    BrainDoc,
+    NodeDoc,
+    TreeDocument,
+)
 from mdrlbt.dsl.names import choices_hint, name_problem
 from mdrlbt.dsl.source import SourceText, read_source
 from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainReader
 from mdrlbt.dsl.xml_node_models import read_node_models
-from mdrlbt.dsl.xml_reader import XElement, parse_xml
+from mdrlbt.dsl.xml_reader import XElement, nested_comments, parse_xml
 
 ROOT_ATTRIBUTES = ("BTCPP_format", "main_tree_to_execute", "mdrlbt", "name", "scenario")
 ROOT_ELEMENTS = ("BehaviorTree", "include", "TreeNodesModel", "Brains")
@@ -79,6 +92,8 @@ class _XmlLoader:
             return False
         if is_main:
             self.doc.pos = root.pos
+            self.keep_comments("mdrlbt", root.comments)
+            self.keep_comments(END_COMMENTS, root.end_comments)
         self.root_attributes(root, is_main)
         self.no_text(root)
         for child in root.children:
@@ -262,6 +277,8 @@ class _XmlLoader:
             return
         node = self.node(element.children[0])
         if node is not None:
+            node.comments[:0] = element.comments
+            node.comments.extend(element.end_comments)
             self.doc.trees[tree_id] = node
 
     def node(self, element: XElement) -> NodeDoc | None:
@@ -281,10 +298,10 @@ class _XmlLoader:
             kind = id_attr.value
         if self.name_ok(kind, element.pos, "node kind") is None:
             return None
-        node = NodeDoc(kind=kind, pos=element.pos)
+        node = NodeDoc(kind=kind, pos=element.pos, comments=element.comments + element.end_comments)
         for name, attr in attrs.items():
             if self.name_ok(name, attr.pos, "attribute") is not None:
-                node.attrs[name] = Attribute(attr.value, attr.pos)
+                node.attrs[name] = Attribute(attr.value, attr.pos, attr.value_pos, attr.anchors)
         children = (self.node(child) for child in element.children)
         node.children = [child for child in children if child is not None]
         return node
@@ -307,12 +324,18 @@ class _XmlLoader:
 
     # -- node models and brains ------------------------------------------------------------
 
+    def keep_comments(self, key: str, comments: list[str]) -> None:
+        if comments:
+            self.doc.comments.setdefault(key, []).extend(comments)
+
     def node_models(self, element: XElement) -> None:
         self.no_text(element)
+        self.keep_comments("node_models", nested_comments(element))
         read_node_models(element, self.doc, self.diagnostics)
 
     def brains(self, element: XElement, source: SourceText) -> None:
         self.no_text(element)
+        self.keep_comments("brains", element.comments)
         reader = BrainReader(source, self.diagnostics)
         for child in element.children:
             id_attr = child.attrs.get(BRAIN_ID)
@@ -336,7 +359,7 @@ class _XmlLoader:
                     "xml.brain_twice",
                 )
                 continue
-            brain = BrainDoc(name=id_attr.value, pos=child.pos)
+            brain = BrainDoc(name=id_attr.value, pos=child.pos, comments=nested_comments(child))
             brain.settings = reader.settings(child, "", brain.key_pos, top=True)
             self.doc.brains[brain.name] = brain
 

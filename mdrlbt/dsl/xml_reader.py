@@ -6,7 +6,12 @@ laughs" expansion) and no external entity or DTD is fetched. Nesting deeper than
 
 Positions: expat reports where each element starts (its ``<``); the column of every
 attribute, and of its value, is found by scanning the element's start tag in the source
-text, so a diagnostic about an attribute points at the attribute itself.
+text, so a diagnostic about an attribute points at the attribute itself. Where a value's
+text differs from the value (``&amp;``, ``&#10;``), every character is mapped back to the
+source (:mod:`mdrlbt.dsl.value_map`).
+
+Comments (``<!-- ... -->``) are kept with the element that follows them; comments after
+the last child of an element are kept as its ``end_comments``.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from defusedxml.expatreader import DefusedExpatParser
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
 from mdrlbt.dsl.source import SourceText
+from mdrlbt.dsl.value_map import Anchors, value_positions, xml_value_offsets
 
 MAX_DEPTH = 100
 _DECLARED_ENCODING = re.compile(r"""<\?xml[^>]*?encoding\s*=\s*["']([^"']*)["']""")
@@ -36,6 +42,8 @@ class XAttr:
     pos: SourcePos
     raw: str | None = None
     value_offset: int = -1
+    value_pos: SourcePos | None = None
+    anchors: Anchors = ()
 
 
 @dataclass(slots=True)
@@ -46,6 +54,9 @@ class XElement:
     children: list[XElement] = field(default_factory=list)
     text: str = ""
     text_pos: SourcePos | None = None
+    comments: list[str] = field(default_factory=list)
+    end_comments: list[str] = field(default_factory=list)
+    """Comments after the element's last child, before its end tag (or after ``</root>``)."""
 
 
 class _Stop(Exception):
@@ -60,6 +71,7 @@ class _Handler(xml.sax.handler.ContentHandler):
         self.stack: list[XElement] = []
         self.root: XElement | None = None
         self.diagnostics: list[Diagnostic] = []
+        self.pending_comments: list[str] = []
 
     def here(self) -> SourcePos:
         return SourcePos(
@@ -85,18 +97,46 @@ class _Handler(xml.sax.handler.ContentHandler):
             if where is None:
                 element.attrs[key] = XAttr(attrs.getValue(key), pos)
             else:
-                name_offset, value_offset, raw = where
-                element.attrs[key] = XAttr(
-                    attrs.getValue(key), self.source.pos_at(name_offset), raw, value_offset
-                )
+                element.attrs[key] = self.located(attrs.getValue(key), where)
+        element.comments, self.pending_comments = self.pending_comments, []
         if self.stack:
             self.stack[-1].children.append(element)
         else:
             self.root = element
         self.stack.append(element)
 
+    def located(self, value: str, where: tuple[int, int, str]) -> XAttr:
+        name_offset, value_offset, raw = where
+        if raw == value:
+            value_pos, anchors = self.source.pos_at(value_offset), ()
+        else:
+            offsets = xml_value_offsets(raw, value_offset)
+            if len(offsets) == len(value):
+                value_pos, anchors = value_positions(self.source, offsets, value_offset)
+            else:
+                value_pos, anchors = self.source.pos_at(value_offset), ()
+        pos = self.source.pos_at(name_offset)
+        return XAttr(value, pos, raw, value_offset, value_pos, anchors)
+
     def endElement(self, name: str) -> None:  # noqa: N802
-        self.stack.pop()
+        element = self.stack.pop()
+        element.end_comments, self.pending_comments = self.pending_comments, []
+
+    def comment(self, content: str) -> None:
+        lines = [line.strip() for line in content.strip().splitlines()]
+        self.pending_comments.extend(lines or [""])
+
+    def startDTD(self, name: str, public_id: str | None, system_id: str | None) -> None:  # noqa: N802
+        pass
+
+    def endDTD(self) -> None:  # noqa: N802
+        pass
+
+    def startCDATA(self) -> None:  # noqa: N802
+        pass
+
+    def endCDATA(self) -> None:  # noqa: N802
+        pass
 
     def characters(self, content: str) -> None:
         if self.stack:
@@ -104,6 +144,21 @@ class _Handler(xml.sax.handler.ContentHandler):
             if element.text_pos is None and content.strip():
                 element.text_pos = self.here()
             element.text += content
+
+
+def nested_comments(element: XElement) -> list[str]:
+    """The comments of ``element`` and of every element inside it, in file order."""
+    found: list[str] = []
+    stack: list[XElement | list[str]] = [element]
+    while stack:
+        current = stack.pop()
+        if isinstance(current, list):
+            found.extend(current)  # the end comments of an element whose children are done
+            continue
+        found.extend(current.comments)
+        stack.append(current.end_comments)
+        stack.extend(reversed(current.children))
+    return found
 
 
 def _locate_attributes(
@@ -145,6 +200,7 @@ def parse_xml(source: SourceText) -> tuple[XElement | None, list[Diagnostic]]:
     parser = DefusedExpatParser(forbid_dtd=True, forbid_entities=True, forbid_external=True)
     handler = _Handler(source, parser)
     parser.setContentHandler(handler)
+    parser.setProperty(xml.sax.handler.property_lexical_handler, handler)
     try:
         parser.feed(source.text.encode("utf-8"))
         parser.close()
@@ -184,4 +240,6 @@ def parse_xml(source: SourceText) -> tuple[XElement | None, list[Diagnostic]]:
                 "xml.entity",
             )
         ]
+    if handler.root is not None:
+        handler.root.end_comments.extend(handler.pending_comments)  # after </root>
     return handler.root, handler.diagnostics

@@ -2,17 +2,19 @@
 
 Every node is written as ``<Kind .../>`` (BT.CPP accepts the ID as element name), trees in
 document order with the main tree first, then the brains and the node models. A document
-read from several files is written as one file.
+read from several files is written as one file. Comments are written as ``<!-- ... -->``
+before what they belong to (a file's top-level comments before ``<root>``).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from mdrlbt.dsl.model import FORMAT_VERSION, NodeDoc, TreeDocument
+from mdrlbt.dsl.model import END_COMMENTS, FORMAT_VERSION, NodeDoc, TreeDocument
 from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainWriteError, split_settings
 
 INDENT = "  "
+HEADER_KEYS = ("mdrlbt", "name", "scenario", "main_tree")
 _ESCAPES = {
     "&": "&amp;",
     "<": "&lt;",
@@ -37,12 +39,24 @@ def xml_text(value: str) -> str:
     )
 
 
+def xml_comment(text: str) -> str:
+    """``text`` as an XML comment (which cannot hold ``--`` or end in ``-``)."""
+    while "--" in text:
+        text = text.replace("--", "- -")
+    return f"<!-- {text} -->" if text else "<!-- -->"
+
+
+def _comments(comments: list[str], depth: int, lines: list[str]) -> None:
+    lines.extend(INDENT * depth + xml_comment(text) for text in comments)
+
+
 def _attrs(pairs: list[tuple[str, str]]) -> str:
     return "".join(f' {name}="{xml_attr_text(value)}"' for name, value in pairs)
 
 
 def _write_node(node: NodeDoc, depth: int, lines: list[str]) -> None:
     pad = INDENT * depth
+    _comments(node.comments, depth, lines)
     attrs = _attrs([(name, attr.value) for name, attr in node.attrs.items()])
     if not node.children:
         lines.append(f"{pad}<{node.kind}{attrs}/>")
@@ -103,20 +117,29 @@ def write_xml(doc: TreeDocument) -> str:
     root_attrs += [
         (key, value) for key in ("name", "scenario") if (value := getattr(doc, key)) is not None
     ]
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>', f"<root{_attrs(root_attrs)}>"]
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>']
+    for key in HEADER_KEYS:
+        _comments(doc.comments.get(key, []), 0, lines)
+    lines.append(f"<root{_attrs(root_attrs)}>")
     if doc.brains:
+        _comments(doc.comments.get("brains", []), 1, lines)
         lines.append(f"{INDENT}<Brains>")
         for name, brain in doc.brains.items():
+            _comments(brain.comments, 2, lines)
             try:
                 _write_settings("Brain", [(BRAIN_ID, name)], brain.settings, True, 2, lines)
             except BrainWriteError as error:
                 raise BrainWriteError(f"brain '{name}': {error}") from None
         lines.append(f"{INDENT}</Brains>")
-    for tree_id, tree in doc.trees.items():
+    for index, (tree_id, tree) in enumerate(doc.trees.items()):
+        if index < 2:
+            _comments(doc.comments.get("root" if index == 0 else "subtrees", []), 1, lines)
         lines.append(f'{INDENT}<BehaviorTree ID="{xml_attr_text(tree_id)}">')
         _write_node(tree, 2, lines)
         lines.append(f"{INDENT}</BehaviorTree>")
     if doc.node_models:
+        _comments(doc.comments.get("node_models", []), 1, lines)
         _write_models(doc, lines)
+    _comments(doc.comments.get(END_COMMENTS, []), 1, lines)
     lines.append("</root>")
     return "\n".join(lines) + "\n"

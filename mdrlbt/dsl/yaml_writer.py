@@ -3,6 +3,8 @@
 Leaves go on one line (``- Learn: {name: save_victim, brain: navigator}``), composites list
 their ``children:``, decorators their ``child:``. The main tree is ``root:``, every other
 tree goes under ``subtrees:`` (a multi-file XML tree becomes one YAML file this way).
+Comments are written on their own lines before what they belong to: a node, a brain, a
+top-level key.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Collection
 from typing import Any
 
-from mdrlbt.dsl.model import FORMAT_VERSION, NodeDoc, TreeDocument
+from mdrlbt.dsl.model import END_COMMENTS, FORMAT_VERSION, NodeDoc, TreeDocument
 from mdrlbt.dsl.scalars import write_text, write_value
 
 INDENT = "  "
@@ -50,6 +52,11 @@ def decorator_kinds(doc: TreeDocument) -> frozenset[str]:
     return frozenset(kinds)
 
 
+def comment_lines(comments: list[str], column: int) -> list[str]:
+    pad = " " * column
+    return [f"{pad}# {text}" if text else f"{pad}#" for text in comments]
+
+
 def _flow_node(node: NodeDoc) -> str:
     if not node.attrs:
         return write_text(node.kind)
@@ -66,10 +73,12 @@ def _write_node(node: NodeDoc, column: int, lines: list[str], decorators: Collec
     pad = " " * (column + 2)
     lines.extend(f"{pad}{write_text(k)}: {write_text(a.value)}" for k, a in node.attrs.items())
     if len(node.children) == 1 and node.kind in decorators:
+        child = node.children[0]
         nested: list[str] = []
-        head = _write_node(node.children[0], column + 4, nested, decorators)
-        if nested or node.children[0].attrs:
+        head = _write_node(child, column + 4, nested, decorators)
+        if nested or child.attrs or child.comments:
             lines.append(f"{pad}child:")
+            lines.extend(comment_lines(child.comments, column + 4))
             lines.append(f"{pad}{INDENT}{head}")
             lines.extend(nested)
         else:
@@ -79,6 +88,7 @@ def _write_node(node: NodeDoc, column: int, lines: list[str], decorators: Collec
         for child in node.children:
             nested = []
             head = _write_node(child, column + 6, nested, decorators)
+            lines.extend(comment_lines(child.comments, column + 4))
             lines.append(f"{pad}{INDENT}- {head}")
             lines.extend(nested)
     return f"{write_text(node.kind)}:"
@@ -113,35 +123,47 @@ def _data_block(value: dict[str, Any], depth: int) -> list[str]:
     return lines
 
 
+def _key(doc: TreeDocument, key: str, text: str, lines: list[str]) -> None:
+    lines.extend(comment_lines(doc.comments.get(key, []), 0))
+    lines.append(text)
+
+
+def _write_tree(tree: NodeDoc, column: int, lines: list[str], decorators: Collection[str]) -> None:
+    nested: list[str] = []
+    head = _write_node(tree, column, nested, decorators)
+    lines.extend(comment_lines(tree.comments, column))
+    lines.append(" " * column + head)
+    lines.extend(nested)
+
+
 def write_yaml(doc: TreeDocument) -> str:
     """The document as YAML text."""
-    lines = [f"mdrlbt: {FORMAT_VERSION}"]
+    lines: list[str] = []
+    _key(doc, "mdrlbt", f"mdrlbt: {FORMAT_VERSION}", lines)
     if doc.name is not None:
-        lines.append(f"name: {write_text(doc.name)}")
+        _key(doc, "name", f"name: {write_text(doc.name)}", lines)
     if doc.scenario is not None:
-        lines.append(f"scenario: {write_text(doc.scenario)}")
+        _key(doc, "scenario", f"scenario: {write_text(doc.scenario)}", lines)
     if doc.main_tree != "main":
-        lines.append(f"main_tree: {write_text(doc.main_tree)}")
+        _key(doc, "main_tree", f"main_tree: {write_text(doc.main_tree)}", lines)
     if doc.brains:
-        lines.append("brains:")
+        _key(doc, "brains", "brains:", lines)
         for name, brain in doc.brains.items():
+            lines.extend(comment_lines(brain.comments, 2))
             lines.append(f"{INDENT}{write_text(name)}:" + (" {}" if not brain.settings else ""))
             lines.extend(_data_block(brain.settings, 2))
     if doc.node_models:
-        lines.append("node_models:")
+        _key(doc, "node_models", "node_models:", lines)
         lines.extend(_data_block(doc.node_models, 1))
     decorators = decorator_kinds(doc)
     subtrees = [(tree_id, tree) for tree_id, tree in doc.trees.items() if tree_id != doc.main_tree]
     if doc.main_tree in doc.trees:
-        nested: list[str] = []
-        head = _write_node(doc.trees[doc.main_tree], 2, nested, decorators)
-        lines.append(f"root:\n{INDENT}{head}")
-        lines.extend(nested)
+        _key(doc, "root", "root:", lines)
+        _write_tree(doc.trees[doc.main_tree], 2, lines, decorators)
     if subtrees:
-        lines.append("subtrees:")
+        _key(doc, "subtrees", "subtrees:", lines)
         for tree_id, tree in subtrees:
-            nested = []
-            head = _write_node(tree, 4, nested, decorators)
-            lines.append(f"{INDENT}{write_text(tree_id)}:\n{INDENT * 2}{head}")
-            lines.extend(nested)
+            lines.append(f"{INDENT}{write_text(tree_id)}:")
+            _write_tree(tree, 4, lines, decorators)
+    lines.extend(comment_lines(doc.comments.get(END_COMMENTS, []), 0))
     return "\n".join(lines) + "\n"
