@@ -78,7 +78,7 @@ class Learn(LearningNode, ActionNode):
         brain, goal, slot = self.brain_ref, self.goal_ref, self.slot
         if brain is None or goal is None:
             raise RuntimeError(f"{self.label} was ticked before its tree was attached")
-        if self.status is IDLE:
+        if self.status is not RUNNING:  # a new option episode
             self.decisions = 0
             goal.start()
         if goal.reached():

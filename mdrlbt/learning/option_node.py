@@ -33,7 +33,7 @@ from typing import ClassVar
 import numpy as np
 
 from mdrlbt.bt.node import ControlNode
-from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
+from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind
 from mdrlbt.learning.runtime import (
     CopyLearning,
@@ -115,7 +115,7 @@ class LearningComposite(LearningNode, ControlNode):
         brain = self.brain_ref
         if brain is None:
             raise RuntimeError(f"{self.label} was ticked before its tree was attached")
-        if self.status is IDLE:
+        if self.status is not RUNNING:  # first tick, or ticked again after finishing
             self._begin(brain)
         self.status = RUNNING
         children = self.children
