@@ -192,13 +192,24 @@ def _blackboard_entries(entries: list[str]) -> dict[str, object]:
 def tick(
     file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.")],
     ticks: Annotated[int, typer.Option("--ticks", min=1, help="How many ticks.")] = 1,
+    period_ms: Annotated[
+        float,
+        typer.Option("--period-ms", min=0.0, help="Simulated milliseconds between two ticks."),
+    ] = 100.0,
     blackboard: Annotated[
         list[str] | None,
         typer.Option("--blackboard", "-b", help="Initial entry key=value (YAML scalar rules)."),
     ] = None,
+    as_json: Annotated[
+        bool, typer.Option("--json", help="Print {ticks: [...], diagnostics: [...]}.")
+    ] = False,
 ) -> None:
-    """Tick the main tree and print the root's status after each tick."""
+    """Tick the main tree against a simulated clock; print the root's status after each tick.
+
+    The clock starts at 0 s and moves --period-ms after each tick, so Sleep, Delay and
+    Timeout run the same way every time. A runtime error stops the run with exit code 2."""
     from mdrlbt.bt.blackboard import Blackboard
+    from mdrlbt.cli_tick import run_ticks
     from mdrlbt.compiler import compile_tree
     from mdrlbt.dsl.diagnostics import DiagnosticError
 
@@ -212,9 +223,20 @@ def tick(
     board = Blackboard()
     for key, value in entries.items():
         board.set(key, value)
-    tree = blueprint.instantiate(blackboard=board)
-    for index in range(1, ticks + 1):
-        typer.echo(f"tick {index}: {tree.tick_once().name}")
+    records, problem = run_ticks(doc, blueprint, board, ticks, period_ms)
+    if as_json:
+        report = {
+            "ticks": [record.as_json() for record in records],
+            "diagnostics": [] if problem is None else [problem.as_json()],
+        }
+        typer.echo(json.dumps(report, indent=2))
+    else:
+        for record in records:
+            typer.echo(str(record))
+        if problem is not None:
+            typer.echo(str(problem), err=True)
+    if problem is not None:
+        raise typer.Exit(EXIT_INVALID)
 
 
 _registered: list[str] = []

@@ -1,7 +1,7 @@
 """Reading a tree file's text safely: every way a file can be unreadable becomes a diagnostic.
 
-A tree file is small UTF-8 text. Anything else (a directory, a device, a binary file, a file
-of many megabytes, bytes that are not UTF-8) is refused before any parser sees it, so a
+A tree file is UTF-8 text. Anything else (a directory, a device, a binary file, a file of
+more than ``MAX_FILE_BYTES``, bytes that are not UTF-8) is refused before any parser sees it, so a
 parser never hangs on ``/dev/zero`` or spends minutes on a log file given by mistake.
 """
 
@@ -15,9 +15,11 @@ from typing import NoReturn
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 
-MAX_FILE_BYTES = 128 * 1024
-"""Tree files are a few KiB. The round-trip YAML parser reads ~80 KiB/s on these machines, so
-this bound keeps every parse near a second."""
+MAX_FILE_BYTES = 16 * 1024 * 1024
+"""Tree files are a few KiB, a big generated one a few MiB. libyaml's C parser reads YAML at
+~2.5 MiB/s and expat XML faster, so a file at this bound reads in seconds; anything larger is
+a file given by mistake. (Without ``ruamel.yaml.clib`` the pure YAML parser reads ~50 KiB/s:
+see :mod:`mdrlbt.dsl.yaml_parse`.)"""
 
 UTF8_BOM = "\ufeff"
 
