@@ -8,12 +8,12 @@ from mdrlbt.rl.sac import SAC
 from mdrlbt.rl.sac_discrete import DiscreteSAC
 from mdrlbt.rl.transitions import ActionSpace
 
-Learner = PPO | SAC | DiscreteSAC
+Algorithm = PPO | SAC | DiscreteSAC
 
 
 def make_learner(
     settings: BrainSettings, obs_size: int, space: ActionSpace, max_batch: int = 1024
-) -> Learner:
+) -> Algorithm:
     """PPO, or SAC (continuous) / DiscreteSAC (discrete) for ``algorithm: sac``.
 
     ``max_batch`` bounds how many transitions one ``record`` call may bring (PPO's slack).

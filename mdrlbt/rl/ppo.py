@@ -126,7 +126,10 @@ class PPO:
         return self.buffer.full and not self.frozen
 
     # -- learning -----------------------------------------------------------------------------
-    def _targets(self, obs: torch.Tensor, next_obs: torch.Tensor, actions: torch.Tensor):
+    def _targets(
+        self, obs: torch.Tensor, next_obs: torch.Tensor, actions: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Summed advantages [N], per-signal returns [N, S] and old values [N, S]."""
         buf, size = self.buffer, self.buffer.size
         with torch.no_grad():
             values = self.network.split(self.network(obs))[1].double().numpy()
@@ -221,7 +224,18 @@ class PPO:
             **{f"{name}_reward": value for name, value in self.signal_reward_means.items()},
         }
 
-    def _losses(self, obs, actions, masks, old_log_probs, advantages, returns, old_values, eps):
+    def _losses(
+        self,
+        obs: torch.Tensor,
+        actions: torch.Tensor,
+        masks: torch.Tensor | None,
+        old_log_probs: torch.Tensor,
+        advantages: torch.Tensor,
+        returns: torch.Tensor,
+        old_values: torch.Tensor,
+        eps: float,
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Clipped surrogate loss, value loss (summed over heads) and mean entropy."""
         out, values = self.network.split(self.network(obs))
         if self.space.discrete:
             log_probs_all = torch.log_softmax(masked_logits(out, masks), -1)
@@ -241,7 +255,9 @@ class PPO:
             value_error = torch.max(value_error, (clipped - returns).pow(2))
         return -surrogate.mean(), value_error.sum(-1).mean(), entropy
 
-    def _update_signals(self, obs, actions, next_obs) -> float:
+    def _update_signals(
+        self, obs: torch.Tensor, actions: torch.Tensor, next_obs: torch.Tensor
+    ) -> float:
         total = 0.0
         for name, signal in self.signals.items():
             loss = signal.loss(obs, actions, next_obs)

@@ -51,7 +51,10 @@ class DiscreteSAC(OffPolicyLearner):
             log_probs = categorical_log_prob(torch.log_softmax(logits, -1), actions)
         return Decision(actions.numpy(), log_probs.numpy())
 
-    def _policy(self, obs: torch.Tensor, mask: torch.Tensor | None):
+    def _policy(
+        self, obs: torch.Tensor, mask: torch.Tensor | None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Probabilities and log-probabilities of all actions; masked ones get exactly 0."""
         log_pi = torch.log_softmax(masked_logits(self.actor(obs), mask), -1)
         return log_pi.exp(), log_pi
 

@@ -165,3 +165,20 @@ def test_nan_loss_stops_training_and_keeps_the_previous_checkpoint(tmp_path: Pat
     assert path.read_bytes() == saved
     for got, expected in zip(learner.network.parameters(), before, strict=True):
         torch.testing.assert_close(got, expected, rtol=0, atol=0)
+
+
+def test_nan_loss_stops_discrete_sac_before_its_optimizer_steps(tmp_path: Path) -> None:
+    learner = make_learner(SAC_SETTINGS, 4, CARTPOLE)
+    learner.record(_nan_batch(16))
+    path = save_checkpoint(learner, tmp_path / "sac.pt")
+    saved = path.read_bytes()
+    before = [p.detach().clone() for p in learner.critic.parameters()]
+    message = (
+        "critic loss is nan at update 1; training stopped before the optimizer applied it "
+        "(check rewards and observations for NaN/inf, or lower the learning rate)"
+    )
+    with pytest.raises(TrainingDiverged, match=f"^{re.escape(message)}$"):
+        learner.update()
+    assert path.read_bytes() == saved
+    for got, expected in zip(learner.critic.parameters(), before, strict=True):
+        torch.testing.assert_close(got, expected, rtol=0, atol=0)
