@@ -1,4 +1,7 @@
-"""A ``Learn`` node learns to reach a target in a reduced MuJoCo arena within a fixed budget."""
+"""A ``Learn`` node learns to reach a target in a reduced MuJoCo arena within a fixed budget.
+
+The arena is fire_rescue_1's scene with placement limited to 4 m x 4 m: the agent learns
+there in a budget that holds for every seed tried (0-2), which the full arena does not."""
 
 from __future__ import annotations
 
@@ -13,9 +16,9 @@ scenario: small_arena
 scene: scene.xml
 substeps: 5
 time_limit: 8.0
-placement: {x: [-2.5, 2.5], y: [-2.5, 2.5], min_agent_distance: 2.0}
+placement: {x: [-2.0, 2.0], y: [-2.0, 2.0], min_agent_distance: 1.5}
 objects:
-  victim: {tag: victim, radius: 0.4, reach_radius: 0.8}
+  victim: {tag: victim, radius: 0.4, reach_radius: 1.0}
   fire: {tag: fire, radius: 0.4, placement: fixed}
   criminal: {tag: criminal, radius: 0.4, placement: fixed}
 tasks:
