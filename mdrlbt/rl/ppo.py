@@ -32,6 +32,7 @@ from mdrlbt.rl.sampling import (
     gaussian_entropy,
     gaussian_log_prob,
     gumbel_max_sample,
+    mask_tensor,
     masked_logits,
 )
 from mdrlbt.rl.schedules import BETA_FLOOR, EPSILON_FLOOR, LEARNING_RATE_FLOOR, Decayed
@@ -98,7 +99,7 @@ class PPO:
             features = torch.from_numpy(self.normalizer.normalize(obs))
             out, _ = self.network.split(self.network(features))
             if self.space.discrete:
-                logits = masked_logits(out, None if mask is None else torch.from_numpy(mask))
+                logits = masked_logits(out, mask_tensor(mask))
                 log_probs_all = torch.log_softmax(logits, -1)
                 if deterministic:
                     actions = torch.argmax(logits, -1)

@@ -20,7 +20,12 @@ from torch import nn
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.networks import PolyakAverager, TwinCritic, mlp
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
-from mdrlbt.rl.sampling import categorical_log_prob, gumbel_max_sample, masked_logits
+from mdrlbt.rl.sampling import (
+    categorical_log_prob,
+    gumbel_max_sample,
+    mask_tensor,
+    masked_logits,
+)
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 
@@ -43,7 +48,7 @@ class DiscreteSAC(OffPolicyLearner):
     ) -> Decision:
         with torch.inference_mode():
             logits = self.actor(torch.from_numpy(self.normalizer.normalize(obs)))
-            logits = masked_logits(logits, None if mask is None else torch.from_numpy(mask))
+            logits = masked_logits(logits, mask_tensor(mask))
             if deterministic:
                 actions = torch.argmax(logits, -1)
             else:

@@ -9,12 +9,24 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 
 MASKED_LOGIT = -1.0e8
 LOG_STD_MIN = -20.0
 LOG_STD_MAX = 2.0
 _HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
+
+
+def mask_tensor(mask: np.ndarray | None) -> torch.Tensor | None:
+    """The mask as a tensor; every row must allow at least one action."""
+    if mask is None:
+        return None
+    allowed = mask.any(axis=1)
+    if not allowed.all():
+        rows = np.flatnonzero(~allowed).tolist()
+        raise ValueError(f"action mask rows {rows} allow no action; each row needs one True")
+    return torch.from_numpy(mask)
 
 
 def masked_logits(logits: torch.Tensor, mask: torch.Tensor | None) -> torch.Tensor:

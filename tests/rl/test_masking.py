@@ -1,5 +1,7 @@
 """A masked action is never chosen, by sampling or greedily, by PPO or discrete SAC."""
 
+import re
+
 import numpy as np
 import pytest
 import torch
@@ -83,3 +85,12 @@ def test_discrete_sac_expectations_ignore_masked_actions() -> None:
         learner.critic_target.layers[-1].bias[:, 0, 1] = 1.0e6  # a masked action's huge Q
     stats = learner.gradient_step(batch)
     assert np.isfinite(stats["critic"]) and stats["critic"] < 1.0e3
+
+
+@pytest.mark.parametrize("kind", ["ppo", "discrete_sac"])
+def test_a_row_without_allowed_actions_is_an_error(kind: str) -> None:
+    mask = np.ones((3, 4), dtype=bool)
+    mask[1] = False
+    message = "action mask rows [1] allow no action; each row needs one True"
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        _learner(kind).act(np.zeros((3, OBS_SIZE), dtype=np.float32), mask)
