@@ -115,6 +115,7 @@ class _Builder:
         self.source = source
         self.path = source.path
         self.scalar_spans: list[tuple[int, int]] = []
+        self.track_spans = "#" in source.text  # spans serve only to tell comments from text
         self.diagnostics: list[Diagnostic] = []
         self.stack: list[YMap | YSeq] = []
         self.pending_keys: list[YScalar | None] = []
@@ -196,17 +197,19 @@ class _Builder:
         start, end = event.start_mark, event.end_mark
         value: str = event.value
         pos = SourcePos(self.path, start.line + 1, start.column + 1)
-        tag = _tag_text(event)
+        tag = event.tag
         if tag is None:
             tag = _cached_resolve(value) if event.implicit[0] else STR
         else:
             self.check_tag(event)
+            tag = str(tag)
             if tag not in CORE_TAGS or tag == "!":
                 tag = STR
         style = event.style or ""
         if style == "" and start.index == end.index:
             pos = self.empty_value_pos(pos)
-        self.scalar_spans.append((start.index, end.index))
+        if self.track_spans:
+            self.scalar_spans.append((start.index, end.index))
         if style == "":
             if start.line == end.line:
                 return YScalar(value, tag, pos, pos)
@@ -230,7 +233,8 @@ class _Builder:
         if not self.stack or isinstance(self.stack[-1], YSeq) or self.pending_keys[-1] is None:
             return mark_pos
         text = self.source.text
-        index = self.scalar_spans[-1][1]
+        key = self.pending_keys[-1]
+        index = self.source.offset_of(key.pos.line, key.pos.column) + len(key.text)
         while index < len(text) and text[index] in " \t":
             index += 1
         if index < len(text) and text[index] == ":":
@@ -238,25 +242,26 @@ class _Builder:
         return mark_pos
 
     def feed(self, event: ev.Event) -> None:
-        if isinstance(event, ev.ScalarEvent):
-            self.attach(self.scalar(event))
-        elif isinstance(event, ev.MappingStartEvent):
-            self.check_tag(event)
+        kind = type(event)
+        if kind is ev.ScalarEvent:
+            self.attach(self.scalar(event))  # type: ignore[arg-type]
+        elif kind is ev.MappingStartEvent:
+            self.check_tag(event)  # type: ignore[arg-type]
             self.open(YMap(self.pos(event)), event)
-        elif isinstance(event, ev.SequenceStartEvent):
-            self.check_tag(event)
+        elif kind is ev.SequenceStartEvent:
+            self.check_tag(event)  # type: ignore[arg-type]
             self.open(YSeq(self.pos(event)), event)
-        elif isinstance(event, ev.MappingEndEvent | ev.SequenceEndEvent):
+        elif kind is ev.MappingEndEvent or kind is ev.SequenceEndEvent:
             self.close()
-        elif isinstance(event, ev.AliasEvent):
+        elif kind is ev.AliasEvent:
             self.error(
                 self.pos(event),
-                f"alias '*{event.anchor}' is not allowed",
+                f"alias '*{event.anchor}' is not allowed",  # type: ignore[attr-defined]
                 "aliases can expand without bound; repeat the value or use a subtree",
                 "yaml.alias",
             )
             self.attach(YScalar("", STR, self.pos(event)))
-        elif isinstance(event, ev.DocumentStartEvent):
+        elif kind is ev.DocumentStartEvent:
             self.documents += 1
             if self.documents > 1:
                 self.error(

@@ -34,9 +34,12 @@ def pure_events(text: str) -> Iterator[ev.Event]:
 
 
 def c_events(text: str) -> Iterator[ev.Event]:
-    parser = CParser(text)
-    while parser.check_event():
-        yield parser.get_event()
+    next_event = CParser(text).get_event
+    while True:
+        event = next_event()
+        yield event
+        if type(event) is ev.StreamEndEvent:
+            return
 
 
 def error_line(error: YAMLError) -> int | None:

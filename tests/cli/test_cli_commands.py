@@ -119,7 +119,11 @@ def test_schema_writes_a_draft_2020_12_schema(tmp_path: Path) -> None:
 def test_tick_prints_the_root_status_per_tick() -> None:
     result = runner.invoke(cli.app, ["tick", str(EXAMPLES / "counter.yaml"), "--ticks", "3"])
     assert result.exit_code == 0
-    assert result.stdout.splitlines() == ["tick 1: SUCCESS", "tick 2: SUCCESS", "tick 3: SUCCESS"]
+    assert result.stdout.splitlines() == [
+        "tick 1 (t=0.000 s): SUCCESS",
+        "tick 2 (t=0.100 s): SUCCESS",
+        "tick 3 (t=0.200 s): SUCCESS",
+    ]
 
 
 def test_tick_blackboard_entries_reach_the_tree(tmp_path: Path) -> None:
@@ -127,7 +131,10 @@ def test_tick_blackboard_entries_reach_the_tree(tmp_path: Path) -> None:
     path.write_text("root:\n  ScriptCondition: {code: 'ready == true'}\n", encoding="utf-8")
     passed = runner.invoke(cli.app, ["tick", str(path), "-b", "ready=true"])
     failed = runner.invoke(cli.app, ["tick", str(path), "-b", "ready=false"])
-    assert (passed.stdout, failed.stdout) == ("tick 1: SUCCESS\n", "tick 1: FAILURE\n")
+    assert (passed.stdout, failed.stdout) == (
+        "tick 1 (t=0.000 s): SUCCESS\n",
+        "tick 1 (t=0.000 s): FAILURE\n",
+    )
 
 
 def test_show_draws_the_tree_and_writes_dot(tmp_path: Path) -> None:
