@@ -18,7 +18,7 @@ from mdrlbt.rl.buffers import ReplayBuffer
 from mdrlbt.rl.config import BrainSettings, SACHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
-from mdrlbt.rl.reward_signals import Curiosity, RandomNetworkDistillation, RewardSignal
+from mdrlbt.rl.reward_signals import make_reward_signals
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 
@@ -58,12 +58,8 @@ class OffPolicyLearner:
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
         self.buffer = ReplayBuffer(self.hp.buffer_size, obs_size, space)
         self.log_alpha = nn.Parameter(torch.tensor(math.log(self.hp.init_entcoef)))
-        self.signals: dict[str, RewardSignal] = {}
         signals = settings.reward_signals
-        if signals.curiosity is not None:
-            self.signals["curiosity"] = Curiosity(obs_size, space, signals.curiosity, seed + 1)
-        if signals.rnd is not None:
-            self.signals["rnd"] = RandomNetworkDistillation(obs_size, space, signals.rnd, seed + 2)
+        self.signals = make_reward_signals(signals, obs_size, space, seed)
         self.frozen = settings.frozen
         self.steps = 0
         self.updates = 0

@@ -25,7 +25,7 @@ from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
 from mdrlbt.rl.networks import ActorCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
-from mdrlbt.rl.reward_signals import Curiosity, RandomNetworkDistillation, RewardSignal
+from mdrlbt.rl.reward_signals import make_reward_signals
 from mdrlbt.rl.sampling import (
     categorical_entropy,
     categorical_log_prob,
@@ -57,12 +57,8 @@ class PPO:
         torch.manual_seed(seed)
         self.generator = torch.Generator().manual_seed(seed)
         net = settings.network_settings
-        self.signals: dict[str, RewardSignal] = {}
         signals = settings.reward_signals
-        if signals.curiosity is not None:
-            self.signals["curiosity"] = Curiosity(obs_size, space, signals.curiosity, seed + 1)
-        if signals.rnd is not None:
-            self.signals["rnd"] = RandomNetworkDistillation(obs_size, space, signals.rnd, seed + 2)
+        self.signals = make_reward_signals(signals, obs_size, space, seed)
         self.gammas = [signals.extrinsic.gamma] + [
             getattr(signals, name).gamma for name in self.signals
         ]

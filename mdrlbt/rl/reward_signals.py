@@ -11,7 +11,7 @@ import torch
 from torch import nn
 from torch.nn import functional
 
-from mdrlbt.rl.config import CuriositySettings, NetworkSettings, RNDSettings
+from mdrlbt.rl.config import CuriositySettings, NetworkSettings, RewardSignals, RNDSettings
 from mdrlbt.rl.networks import mlp
 from mdrlbt.rl.normalizers import RunningScalarStd
 from mdrlbt.rl.transitions import ActionSpace
@@ -114,3 +114,15 @@ class RandomNetworkDistillation(nn.Module):
 
 
 RewardSignal = Curiosity | RandomNetworkDistillation
+
+
+def make_reward_signals(
+    settings: RewardSignals, obs_size: int, space: ActionSpace, seed: int
+) -> dict[str, RewardSignal]:
+    """The intrinsic signals a brain asks for, by their settings name, in a fixed order."""
+    signals: dict[str, RewardSignal] = {}
+    if settings.curiosity is not None:
+        signals["curiosity"] = Curiosity(obs_size, space, settings.curiosity, seed + 1)
+    if settings.rnd is not None:
+        signals["rnd"] = RandomNetworkDistillation(obs_size, space, settings.rnd, seed + 2)
+    return signals
