@@ -47,6 +47,7 @@ class SACHyperparameters(Strict):
     steps_per_update: Annotated[float, Field(gt=0)] = 1.0
     init_entcoef: Annotated[float, Field(gt=0)] = 1.0
     reward_signal_steps_per_update: Annotated[float, Field(gt=0)] = 1.0
+    """Accepted for ML-Agents compatibility; reward signals update at every gradient step."""
     save_replay_buffer: bool = False
     target_entropy_scale: Annotated[float, Field(gt=0)] = 0.98
     """Not an ML-Agents key: discrete SAC's target entropy is this scale times log|A|
@@ -101,6 +102,8 @@ class BrainSettings(Strict):
     network_settings: NetworkSettings = NetworkSettings()
     reward_signals: RewardSignals = RewardSignals()
     time_horizon: Annotated[int, Field(gt=0)] = 64
+    """Accepted for ML-Agents compatibility. PPO here cuts every slot's trajectory where the
+    buffer ends and bootstraps it from V(s'), so no separate horizon is needed."""
     max_steps: Annotated[int, Field(gt=0)] = 500000
     init_from: str | None = None
     frozen: bool = False
