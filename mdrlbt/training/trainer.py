@@ -42,6 +42,8 @@ DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml
 DEFAULT_N_ENVS = 16
 DEFAULT_CHECKPOINT_EVERY = 100_000
 DEFAULT_LOG_EVERY = 10_000
+SYNC_EPISODES = 10
+"""Episode lengths each copy runs at least between two checkpoints (by default)."""
 
 
 @dataclass(frozen=True)
@@ -97,10 +99,14 @@ def train(
     force: bool = False,
     init_from: str | Path | None = None,
     progress: Callable[[Progress], None] | None = None,
-    checkpoint_every: int = DEFAULT_CHECKPOINT_EVERY,
+    checkpoint_every: int | None = None,
     log_every: int = DEFAULT_LOG_EVERY,
 ) -> RunResult:
     """Train until ``steps`` total control steps (a resumed run counts its earlier steps).
+
+    ``checkpoint_every`` defaults to ``DEFAULT_CHECKPOINT_EVERY`` or, with many copies, to
+    enough steps for every copy to run ``SYNC_EPISODES`` episodes in between (a checkpoint
+    ends every running episode).
 
     Resuming takes the tree copy, seed and ``n_envs`` from the run directory. Raises
     ``DiagnosticError`` for a bad tree, ``RunDirError`` for a run directory that cannot be
@@ -113,6 +119,10 @@ def train(
         checkpoint_every, log_every = config["checkpoint_every"], config["log_every"]
     tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
     prepared = prepare(tree_path, n_envs, seed)
+    if checkpoint_every is None:
+        # every sync point cuts the copies' episodes short: let each run ~10 full episodes
+        episode_steps = prepared.sim.max_episode_steps() * n_envs
+        checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
     resume_from = prepare_run_dir(run_dir, resume, force)
     session = start_session(prepared, seed)
     runner = session.runner
