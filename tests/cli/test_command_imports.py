@@ -1,0 +1,40 @@
+"""Each logic command runs without loading torch, mujoco or gymnasium (they take seconds to
+import): every command runs in a fresh interpreter that reports what it imported."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "trees" / "examples"
+HEAVY = ("torch", "mujoco", "gymnasium")
+RUN_AND_REPORT = (
+    "import sys\n"
+    "from mdrlbt import cli\n"
+    "try:\n"
+    "    cli.main(sys.argv[1:])\n"
+    "except SystemExit:\n"
+    "    pass\n"
+    f"print('heavy:', sorted(m for m in {HEAVY!r} if m in sys.modules), file=sys.stderr)\n"
+)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["validate", str(EXAMPLES / "option_sac.yaml"), str(EXAMPLES / "retry_standard.xml")],
+        ["show", str(EXAMPLES / "option_sac.yaml")],
+        ["convert", str(EXAMPLES / "counter.yaml"), "--to", "xml"],
+        ["schema"],
+        ["tick", str(EXAMPLES / "counter.yaml"), "--ticks", "2"],
+    ],
+    ids=lambda args: args[0],
+)
+def test_command_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
+    done = subprocess.run(
+        [sys.executable, "-c", RUN_AND_REPORT, *args], capture_output=True, text=True, timeout=60
+    )
+    assert done.stderr.splitlines()[-1] == "heavy: []"
