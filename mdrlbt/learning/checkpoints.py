@@ -133,6 +133,7 @@ def save_checkpoint(path: Path, brains: dict[str, Brain], trainer: dict[str, Any
     payload = {
         "format": FORMAT,
         "trainer": json.dumps(trainer),
+        "torch_rng": torch.get_rng_state(),
         "brains": {
             name: learner_state(brain.learner, _keeps_buffer(brain))
             for name, brain in brains.items()
@@ -179,7 +180,8 @@ def trainer_state(payload: dict[str, Any]) -> dict[str, Any]:
 def restore_brains(
     payload: dict[str, Any], brains: dict[str, Brain], path: Path, with_buffers: bool
 ) -> None:
-    """Load every brain of the run from ``payload`` (all must be there)."""
+    """Load every brain of the run from ``payload`` (all must be there); resuming
+    (``with_buffers``) also restores torch's global random state."""
     saved = payload["brains"]
     for name, brain in brains.items():
         if name not in saved:
@@ -189,6 +191,8 @@ def restore_brains(
             saved[name] if with_buffers else {k: v for k, v in saved[name].items() if k != "buffer"}
         )
         load_learner_state(brain.learner, state, path, name)
+    if with_buffers and isinstance(payload.get("torch_rng"), torch.Tensor):
+        torch.set_rng_state(payload["torch_rng"])
 
 
 def init_brain(brain: Brain, source: Path) -> None:

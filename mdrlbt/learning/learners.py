@@ -1,4 +1,4 @@
-"""The learner behind a brain: PPO or SAC of ``mdrlbt.rl``, chosen by ``BrainSettings``."""
+"""The learner behind a brain: ``mdrlbt.rl.learners.make_learner`` with the run's seed."""
 
 from __future__ import annotations
 
@@ -13,21 +13,13 @@ if TYPE_CHECKING:
 
 
 def learner_factory(settings: BrainSettings, seed: int) -> LearnerFactory:
-    """A factory that builds the brain's learner once its sizes are known; ``settings.seed``
-    (if given) overrides the run's seed for this brain."""
-    brain_seed = settings.seed if settings.seed is not None else seed
+    """A factory that builds the brain's learner once its sizes are known; the brain's own
+    ``seed`` (if its settings give one) wins over the run's."""
+    seeded = settings if settings.seed is not None else settings.model_copy(update={"seed": seed})
 
     def build(obs_size: int, space: ActionSpace, max_batch: int) -> Learner:
-        if settings.algorithm == "ppo":
-            from mdrlbt.rl.ppo import PPO
+        from mdrlbt.rl.learners import make_learner
 
-            return PPO(settings, obs_size, space, seed=brain_seed, max_batch=max_batch)
-        if space.discrete:
-            from mdrlbt.rl.sac_discrete import DiscreteSAC
-
-            return DiscreteSAC(settings, obs_size, space, seed=brain_seed)
-        from mdrlbt.rl.sac import SAC
-
-        return SAC(settings, obs_size, space, seed=brain_seed)
+        return make_learner(seeded, obs_size, space, max_batch)
 
     return build
