@@ -125,10 +125,6 @@ class PlainTicker:
         return statuses
 
 
-def state_width(world: EvalWorld) -> int:
-    return int(world.state.violations.shape[1])
-
-
 def _tree_finished(statuses: npt.NDArray[np.int8]) -> npt.NDArray[np.bool_]:
     return (statuses == Status.SUCCESS) | (statuses == Status.FAILURE)
 
@@ -178,7 +174,7 @@ class EvalLoop:
         times = np.empty(episodes)
         completed = np.empty(episodes, dtype=bool)
         walls = np.empty(episodes, dtype=np.int64)
-        violations = np.empty((episodes, state_width(world)), dtype=np.int64)
+        violations = np.empty((episodes, world.state.violations.shape[1]), dtype=np.int64)
         recorded = 0
         state = world.state
         while recorded < episodes:
@@ -206,10 +202,6 @@ class EvalLoop:
 # ---- trees from files
 
 
-def _fail(diagnostics: list[Diagnostic]) -> DiagnosticError:
-    return DiagnosticError(diagnostics)
-
-
 def _learning_nodes(doc: Any, registry: Any) -> list[Any]:
     found, stack = [], list(doc.trees.values())
     while stack:
@@ -232,11 +224,11 @@ def load_plain_tree(path: str) -> tuple[Any, Any]:
 
     doc, diagnostics = read_document(path)
     if doc is None or has_errors(diagnostics):
-        raise _fail(diagnostics)
+        raise DiagnosticError(diagnostics)
     blueprint = compile_tree(doc)
     learning = _learning_nodes(doc, default_registry())
     if learning:
-        raise _fail(
+        raise DiagnosticError(
             [
                 Diagnostic(
                     node.pos,
@@ -249,9 +241,9 @@ def load_plain_tree(path: str) -> tuple[Any, Any]:
         )
     valid = scenario_names()
     if doc.scenario is None:
-        raise _fail([missing_scenario(doc, valid)])
+        raise DiagnosticError([missing_scenario(doc, valid)])
     if doc.scenario not in valid and not Path(doc.scenario).exists():
-        raise _fail([unknown_scenario(doc, valid)])
+        raise DiagnosticError([unknown_scenario(doc, valid)])
     return doc, blueprint
 
 
@@ -279,7 +271,7 @@ def prepare(path: str, envs: int, seed: int) -> PreparedRun:
     world = World(doc.scenario, envs, seed=seed)
     problems = check_scenario_names(doc, world.rules, world.config.scenario)
     if problems:
-        raise _fail(problems)
+        raise DiagnosticError(problems)
     actions = np.zeros(envs, dtype=np.int64)
     navigator = Navigator(world, actions)
     contexts = [TreeContext(world, i, navigator) for i in range(envs)]
@@ -305,7 +297,7 @@ def _prepare_run_directory(path: str, envs: int, seed: int) -> PreparedRun:
         trainer = importlib.import_module("mdrlbt.train")
         load_trained = trainer.load_trained
     except (ModuleNotFoundError, AttributeError):
-        raise _fail(
+        raise DiagnosticError(
             [
                 Diagnostic(
                     SourcePos(path, 1, 1),

@@ -182,6 +182,6 @@ def render_episode(path: str, out: Path, seed: int = 0) -> tuple[EpisodeTrace, s
     if renderer is not None:
         write_mujoco_gif(trace, world, renderer, out)
         return trace, "mujoco"
-    title = f"{Path(path).name} seed {seed}, score {trace.score:.0f}"
+    title = f"{Path(path).name} seed {seed}, final score {trace.score:.0f}"
     write_topdown_gif(trace, world, out, title)
     return trace, "matplotlib"

@@ -14,7 +14,7 @@ from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
 from mdrlbt.sim.task_loader import did_you_mean
 from mdrlbt.sim.task_rules import TaskRules
 
-_NAMED_PORTS = {"task": "task", "item": "item", "object": "object"}
+_NAMED_PORTS = ("task", "item", "object")
 _SCENARIO_KINDS = {
     node_type.name: tuple(p.name for p in node_type.ports if p.name in _NAMED_PORTS)
     for node_type in SCENARIO_NODE_TYPES
