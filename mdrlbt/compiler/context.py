@@ -42,16 +42,9 @@ def cached_script(text: str) -> Script:
 
 
 def attribute_offset_pos(attribute: Attribute, offset: int) -> SourcePos:
-    """The file position of character ``offset`` of an attribute's value.
-
-    Uses ``attribute.value_pos`` (where the value's text starts) when the loader provides
-    it, else ``attribute.pos``; a newline inside the value moves to the next line."""
-    start: SourcePos = getattr(attribute, "value_pos", None) or attribute.pos
-    before = attribute.value[:offset]
-    newlines = before.count("\n")
-    if newlines == 0:
-        return SourcePos(start.file, start.line, start.column + offset)
-    return SourcePos(start.file, start.line + newlines, offset - before.rfind("\n"))
+    """The file position of character ``offset`` of an attribute's value (the loader maps
+    entities, escapes and line breaks inside the value back to the file)."""
+    return attribute.pos_at(offset)
 
 
 def _declared_only(kind: str, category: str) -> type:

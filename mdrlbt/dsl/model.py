@@ -46,7 +46,11 @@ class Attribute:
                 start, where = anchor
             return SourcePos(where.file, where.line, where.column + offset - start)
         where = self.value_pos or self.pos
-        return SourcePos(where.file, where.line, where.column + offset)
+        before = self.value[:offset]
+        newlines = before.count("\n")
+        if newlines == 0:
+            return SourcePos(where.file, where.line, where.column + offset)
+        return SourcePos(where.file, where.line + newlines, offset - before.rfind("\n"))
 
 
 @dataclass(slots=True)

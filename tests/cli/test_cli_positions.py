@@ -34,10 +34,6 @@ def test_validate_points_at_the_bad_token(tmp_path: Path, name: str, text: str, 
     assert (result.exit_code, result.stdout) == (2, f"{path}:{where}: {SKIP_IF_MESSAGE}\n")
 
 
-@pytest.mark.xfail(
-    reason="needs mdrlbt.compiler.context.attribute_offset_pos to call Attribute.pos_at",
-    strict=True,
-)
 def test_validate_maps_columns_back_through_xml_entities(tmp_path: Path) -> None:
     path = tmp_path / "t.xml"
     path.write_text(
