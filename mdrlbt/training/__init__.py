@@ -2,12 +2,11 @@
 (a run with its checkpoint) and ``load_trained`` (a run ready for ``mdrlbt.evaluate``)."""
 
 from mdrlbt.training.run_dir import RunDirError
-from mdrlbt.training.trained import Evaluation, TrainedRun, load_run, load_trained
+from mdrlbt.training.trained import TrainedRun, load_run, load_trained
 from mdrlbt.training.trainer import DEFAULT_TREE, Progress, RunResult, train
 
 __all__ = [
     "DEFAULT_TREE",
-    "Evaluation",
     "Progress",
     "RunDirError",
     "RunResult",

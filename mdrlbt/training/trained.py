@@ -2,8 +2,7 @@
 
 Evaluation builds a fresh world and fresh trees, loads every brain from the run's latest
 checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
-sampling from the policies. Each copy contributes its first episodes in turn, so short
-episodes are not favoured over long ones.
+sampling from the policies; ``mdrlbt.evaluate`` counts the episodes.
 """
 
 from __future__ import annotations
@@ -19,13 +18,6 @@ from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.run_dir import read_config
 from mdrlbt.training.setup import prepare, start_session
-
-
-@dataclass(frozen=True)
-class Evaluation:
-    scores: np.ndarray
-    times: np.ndarray
-    succeeded: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -61,32 +53,6 @@ class TrainedRun:
         world = runner.world
         loop = EvalLoop(world, runner.loop.tick, restart, runner.action_out, runner.answerers)
         return PreparedRun(world, session.trees, loop, str(self.config["scenario"]))
-
-    def evaluate(
-        self, episodes: int, n_envs: int = 64, seed: int = 1, deterministic: bool = True
-    ) -> Evaluation:
-        n_envs = max(1, min(n_envs, episodes))
-        runner = self.session(n_envs, seed, deterministic).runner
-        quota = -(-episodes // n_envs)
-        scores = np.full((n_envs, quota), np.nan)
-        times = np.full((n_envs, quota), np.nan)
-        succeeded = np.zeros((n_envs, quota), dtype=bool)
-        done = np.zeros(n_envs, dtype=np.int64)
-        while (done < quota).any():
-            results = runner.step()
-            if results is None:
-                continue
-            for i, copy in enumerate(results.copies.tolist()):
-                slot = done[copy]
-                if slot < quota:
-                    scores[copy, slot] = results.scores[i]
-                    times[copy, slot] = results.times[i]
-                    succeeded[copy, slot] = results.succeeded[i]
-                    done[copy] += 1
-        order = np.argsort(np.tile(np.arange(quota), n_envs), kind="stable")[:episodes]
-        return Evaluation(
-            scores.reshape(-1)[order], times.reshape(-1)[order], succeeded.reshape(-1)[order]
-        )
 
 
 def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:

@@ -8,8 +8,9 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from mdrlbt.evaluate import evaluate
 from mdrlbt.sim.world import SCENARIOS_DIR
-from mdrlbt.training import Progress, load_run, train
+from mdrlbt.training import Progress, train
 
 TASK = """\
 scenario: small_arena
@@ -55,5 +56,5 @@ def test_learn_node_reaches_the_victim_in_a_small_arena(tmp_path: Path) -> None:
     print([(row.steps, row.score_mean) for row in rows])
     assert rows[0].score_mean < 50.0
     assert rows[-1].score_mean >= 90.0
-    greedy = load_run(tmp_path / "run").evaluate(32, n_envs=16, seed=1)
-    assert greedy.succeeded.mean() >= 0.9
+    greedy, _ = evaluate(str(tmp_path / "run"), episodes=32, seed=1, envs=16)
+    assert greedy.completion_rate >= 0.9

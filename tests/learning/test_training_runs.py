@@ -139,8 +139,11 @@ def test_run_directory_holds_config_tree_metrics_and_tensorboard(
     assert names == ["checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml"]
     assert any((tmp_path / "run" / "tensorboard").iterdir())
     assert result.checkpoint == latest_checkpoint(tmp_path / "run")
-    evaluation = load_run(tmp_path / "run").evaluate(3, n_envs=2, seed=0)
-    assert evaluation.scores.shape == evaluation.times.shape == (3,)
+    trained = load_run(tmp_path / "run")
+    assert (trained.checkpoint, trained.tree_path) == (
+        result.checkpoint,
+        tmp_path / "run/tiny.yaml",
+    )
 
 
 def test_evaluate_measures_a_run_directory(tree: Path, tmp_path: Path) -> None:
