@@ -9,6 +9,7 @@ or a diverged update never leaves a half-written checkpoint behind.
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 from typing import Protocol
@@ -45,6 +46,7 @@ def save_checkpoint(learner: Checkpointable, path: str | Path) -> Path:
             if hasattr(learner, name)
         },
         "generator": learner.generator.get_state(),
+        "numpy_rng": _numpy_rng_state(learner),
         "torch_rng": torch.get_rng_state(),
     }
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -110,7 +112,19 @@ def load_checkpoint(learner: Checkpointable, path: str | Path) -> None:
         current = getattr(learner, name)
         setattr(learner, name, type(current)(value.item()))
     learner.generator.set_state(payload["generator"])
+    rng = getattr(learner, "rng", None)
+    if rng is not None and payload["numpy_rng"].numel():
+        rng.bit_generator.state = json.loads(bytes(payload["numpy_rng"].numpy()).decode())
     torch.set_rng_state(payload["torch_rng"])
+
+
+def _numpy_rng_state(learner: Checkpointable) -> torch.Tensor:
+    """A numpy generator's state as JSON bytes in a uint8 tensor (its ints exceed 64 bits)."""
+    rng = getattr(learner, "rng", None)
+    if rng is None:
+        return torch.zeros(0, dtype=torch.uint8)
+    encoded = json.dumps(rng.bit_generator.state).encode()
+    return torch.tensor(list(encoded), dtype=torch.uint8)
 
 
 def _check_fits(path: Path, part: str, expected: dict, saved: dict) -> None:

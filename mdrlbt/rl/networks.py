@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -130,6 +131,44 @@ class ActorCritic(EnsembleMLP):
 
     def split(self, out: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return out[0, :, : self.action_size], out[1, :, : self.value_heads]
+
+    def numpy_policy(self) -> NumpyMLP:
+        """The policy member as numpy views of the live parameters (see ``NumpyMLP``)."""
+        linears = [layer for layer in self.layers if isinstance(layer, EnsembleLinear)]
+        activation = "relu" if isinstance(self.layers[1], nn.ReLU) else "tanh"
+        return NumpyMLP(
+            [
+                (layer.weight.detach()[0].numpy(), layer.bias.detach()[0].numpy())
+                for layer in linears
+            ],
+            activation,
+            self.action_size,
+        )
+
+
+class NumpyMLP:
+    """Inference of a small MLP in numpy, on views that share memory with torch parameters.
+
+    Optimizer steps and ``load_state_dict`` write the parameters in place, so the views stay
+    current with no copying. At the batch sizes of acting (1-64 rows) this costs a tenth of a
+    torch forward pass on these CPUs (NOTES-mujoco-torch.md).
+    """
+
+    def __init__(
+        self, layers: list[tuple[np.ndarray, np.ndarray]], activation: str, out_size: int
+    ) -> None:
+        self.layers = layers
+        self.relu = activation == "relu"
+        self.out_size = out_size
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        last = len(self.layers) - 1
+        for index, (weight, bias) in enumerate(self.layers):
+            x = x @ weight
+            x += bias
+            if index < last:
+                x = np.maximum(x, 0.0, out=x) if self.relu else np.tanh(x, out=x)
+        return x[:, : self.out_size]
 
 
 class PolyakAverager:

@@ -6,7 +6,7 @@ Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decisi
 1. values V(s), V(s') of every stored transition under the current network, one head per
    reward signal (extrinsic, curiosity, rnd), and the intrinsic rewards;
 2. GAE(λ) per signal with that signal's discount γ^k per transition (SMDP steps), advantages
-   summed over signals, normalized per minibatch; intrinsic signals are non-episodic;
+   summed over signals, normalized over the buffer; intrinsic signals are non-episodic;
 3. ``num_epoch`` passes of minibatches of the clipped surrogate
    L = −min(ρA, clip(ρ, 1±ε)A) + ½ Σ_signals (V − R)² − β H(π), with ρ = π/π_old,
    optional value clipping, gradient-norm clipping and ML-Agents' linear schedules;
@@ -29,11 +29,13 @@ from mdrlbt.rl.reward_signals import make_reward_signals
 from mdrlbt.rl.sampling import (
     categorical_entropy,
     categorical_log_prob,
+    check_mask,
     gaussian_entropy,
     gaussian_log_prob,
-    gumbel_max_sample,
-    mask_tensor,
     masked_logits,
+    numpy_gaussian_log_prob,
+    numpy_gumbel_max,
+    numpy_masked_log_softmax,
 )
 from mdrlbt.rl.schedules import BETA_FLOOR, EPSILON_FLOOR, LEARNING_RATE_FLOOR, Decayed
 from mdrlbt.rl.transitions import ActionSpace, Decision, Transitions
@@ -73,6 +75,9 @@ class PPO:
             eps=1e-5,
             fused=True,
         )
+        self.policy = self.network.numpy_policy()
+        self.log_std = self.network.log_std.detach().numpy()
+        self.rng = np.random.default_rng(seed)
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
         self.buffer = RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space)
         self.signal_reward_means: dict[str, float] = {}
@@ -90,26 +95,25 @@ class PPO:
     def act(
         self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
     ) -> Decision:
-        """Answer ``B`` requests in one forward pass; ``mask[B, A]`` True = allowed."""
-        with torch.inference_mode():
-            features = torch.from_numpy(self.normalizer.normalize(obs))
-            out, _ = self.network.split(self.network(features))
-            if self.space.discrete:
-                logits = masked_logits(out, mask_tensor(mask))
-                log_probs_all = torch.log_softmax(logits, -1)
-                if deterministic:
-                    actions = torch.argmax(logits, -1)
-                else:
-                    actions = gumbel_max_sample(logits, self.generator)
-                log_probs = categorical_log_prob(log_probs_all, actions)
+        """Answer ``B`` requests in one forward pass (numpy); ``mask[B, A]`` True = allowed."""
+        out = self.policy(self.normalizer.normalize(obs))
+        if self.space.discrete:
+            if mask is not None:
+                check_mask(mask)
+            log_probs_all = numpy_masked_log_softmax(out, mask)
+            if deterministic:
+                actions = np.argmax(log_probs_all, axis=-1)
             else:
-                log_std = self.network.log_std.expand_as(out)
-                actions = out
-                if not deterministic:
-                    noise = torch.randn(out.shape, generator=self.generator)
-                    actions = out + noise * log_std.exp()
-                log_probs = gaussian_log_prob(out, log_std, actions)
-        return Decision(actions.numpy(), log_probs.numpy())
+                actions = numpy_gumbel_max(log_probs_all, self.rng)
+            log_probs = np.take_along_axis(log_probs_all, actions[:, None], -1)[:, 0]
+        else:
+            log_std = self.log_std
+            actions = out
+            if not deterministic:
+                noise = self.rng.standard_normal(out.shape, dtype=np.float32)
+                actions = out + noise * np.exp(log_std)
+            log_probs = numpy_gaussian_log_prob(out, log_std, actions)
+        return Decision(actions, log_probs.astype(np.float32, copy=False))
 
     # -- collecting ---------------------------------------------------------------------------
     def record(self, batch: Transitions) -> None:
@@ -182,8 +186,11 @@ class PPO:
         for group in self.optimizer.param_groups:
             group["lr"] = lr
         parameters = [p for group in self.optimizer.param_groups for p in group["params"]]
-        stats = np.zeros(4)
-        count = 0
+        if hp.normalize_advantage and size > 1:
+            # Over the whole buffer, as ML-Agents does (SB3 normalizes each minibatch).
+            advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
+        history: list[torch.Tensor] = []
+        signal_losses: list[float] = []
         for _ in range(hp.num_epoch):
             order = torch.randperm(size, generator=self.generator)
             for start in range(0, size, hp.batch_size):
@@ -200,26 +207,33 @@ class PPO:
                 )
                 policy_loss, value_loss, entropy = losses
                 loss = policy_loss + 0.5 * value_loss - beta * entropy
-                for name, value in zip(("policy", "value", "entropy"), losses, strict=True):
-                    self._check_finite(name, value)
+                if not np.isfinite(loss.item()):
+                    self._raise_diverged(losses)
                 self.optimizer.zero_grad(set_to_none=True)
                 loss.backward()
                 nn.utils.clip_grad_norm_(parameters, hp.max_grad_norm)
                 self.optimizer.step()
-                signal_loss = self._update_signals(obs[index], actions[index], next_obs[index])
-                stats += (policy_loss.item(), value_loss.item(), entropy.item(), signal_loss)
-                count += 1
+                history.append(torch.stack(losses).detach())
+                if self.signals:
+                    signal_losses.append(
+                        self._update_signals(obs[index], actions[index], next_obs[index])
+                    )
         self.normalizer.update(buf.obs[:size])
         buf.clear()
-        stats /= max(count, 1)
+        policy_mean, value_mean, entropy_mean = torch.stack(history).mean(0).tolist()
         return {
-            "policy_loss": stats[0],
-            "value_loss": stats[1],
-            "entropy": stats[2],
-            "reward_signal_loss": stats[3],
+            "policy_loss": policy_mean,
+            "value_loss": value_mean,
+            "entropy": entropy_mean,
+            "reward_signal_loss": float(np.mean(signal_losses)) if signal_losses else 0.0,
             "learning_rate": lr,
             **{f"{name}_reward": value for name, value in self.signal_reward_means.items()},
         }
+
+    def _raise_diverged(self, losses: tuple[torch.Tensor, ...]) -> None:
+        for name, value in zip(("policy", "value", "entropy"), losses, strict=True):
+            self._check_finite(name, value)
+        raise TrainingDiverged("total", float("nan"), self.updates)
 
     def _losses(
         self,
@@ -242,8 +256,6 @@ class PPO:
             log_std = self.network.log_std.expand_as(out)
             log_probs = gaussian_log_prob(out, log_std, actions)
             entropy = gaussian_entropy(log_std).mean()
-        if self.hp.normalize_advantage and advantages.shape[0] > 1:
-            advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
         ratio = torch.exp(log_probs - old_log_probs)
         surrogate = torch.min(ratio * advantages, ratio.clamp(1.0 - eps, 1.0 + eps) * advantages)
         value_error = (values - returns).pow(2)

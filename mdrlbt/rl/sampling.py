@@ -18,14 +18,19 @@ LOG_STD_MAX = 2.0
 _HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
 
 
-def mask_tensor(mask: np.ndarray | None) -> torch.Tensor | None:
-    """The mask as a tensor; every row must allow at least one action."""
-    if mask is None:
-        return None
+def check_mask(mask: np.ndarray) -> None:
+    """Every row of a mask must allow at least one action."""
     allowed = mask.any(axis=1)
     if not allowed.all():
         rows = np.flatnonzero(~allowed).tolist()
         raise ValueError(f"action mask rows {rows} allow no action; each row needs one True")
+
+
+def mask_tensor(mask: np.ndarray | None) -> torch.Tensor | None:
+    """The mask as a tensor, checked."""
+    if mask is None:
+        return None
+    check_mask(mask)
     return torch.from_numpy(mask)
 
 
@@ -74,3 +79,22 @@ def squashed_gaussian_sample(
     # log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), the numerically stable form.
     correction = 2.0 * (math.log(2.0) - pre_tanh - torch.nn.functional.softplus(-2.0 * pre_tanh))
     return action, log_prob - correction.sum(-1)
+
+
+def numpy_masked_log_softmax(logits: np.ndarray, mask: np.ndarray | None) -> np.ndarray:
+    if mask is not None:
+        logits = np.where(mask, logits, np.float32(MASKED_LOGIT))
+    shifted = logits - logits.max(axis=-1, keepdims=True)
+    return shifted - np.log(np.exp(shifted).sum(axis=-1, keepdims=True))
+
+
+def numpy_gumbel_max(log_probs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    uniform = rng.random(log_probs.shape, dtype=np.float32).clip(1e-12, 1.0 - 1e-7)
+    return np.argmax(log_probs - np.log(-np.log(uniform)), axis=-1)
+
+
+def numpy_gaussian_log_prob(
+    mean: np.ndarray, log_std: np.ndarray, actions: np.ndarray
+) -> np.ndarray:
+    z = (actions - mean) * np.exp(-log_std)
+    return (-0.5 * z * z - log_std - np.float32(_HALF_LOG_2PI)).sum(-1)
