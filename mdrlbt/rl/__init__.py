@@ -27,6 +27,13 @@ curiosity, rnd) has its own value head and its own gamma, and the advantages are
 ML-Agents does; intrinsic signals are non-episodic. With SAC intrinsic rewards are added to the
 extrinsic reward, weighted by their strength, under the extrinsic gamma.
 
+Speed on small CPUs: PPO acts through a numpy mirror of its policy network (views sharing
+memory with the torch parameters, ~10x cheaper than a torch forward at acting batch sizes),
+buffers are preallocated numpy arrays filled a batch at a time, twin critics and PPO's
+policy/value pair run as one batched matmul per layer, optimizers are fused Adam. One torch
+thread is fastest below batches of ~64 (NOTES-mujoco-torch.md): callers choose it with
+``torch.set_num_threads(1)``, as the tests and ``bench/bench_rl.py`` do.
+
 Modules: ``ppo``, ``sac``, ``sac_discrete`` (algorithms); ``off_policy`` (what both SACs share);
 ``reward_signals`` (ICM, RND); ``networks``, ``buffers``, ``normalizers``, ``sampling``,
 ``schedules``, ``checkpoint`` (shared parts); ``transitions`` (the data passed in and out);
