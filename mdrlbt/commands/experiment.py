@@ -1,0 +1,82 @@
+"""The ``experiment`` command: train and evaluate every row of a results table (the MDRL-BT
+paper's Table 1: ``experiments/table1.yaml``) and compare with the paper.
+
+Module level imports only typer; the simulator, torch and matplotlib load when it runs.
+A bad table file prints file:line:col diagnostics and exits with code 2; a row that fails
+is reported and the command exits with code 1 after the others ran; Ctrl-C keeps what is
+finished (exit 130), and the same command resumes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+EXIT_INVALID = 2
+EXIT_FAILED = 1
+EXIT_INTERRUPTED = 130
+
+
+def experiment_command(
+    table: Annotated[Path, typer.Argument(help="A table file (experiments/table1.yaml).")],
+    budget_scale: Annotated[
+        float,
+        typer.Option("--budget-scale", min=0.0, help="Multiply every row's training steps."),
+    ] = 1.0,
+    episodes: Annotated[
+        int | None,
+        typer.Option(
+            "--episodes", min=1, help="Evaluation episodes per row (default: the table's)."
+        ),
+    ] = None,
+    only: Annotated[
+        list[str] | None,
+        typer.Option("--only", help="Run only this row (and what it depends on); repeatable."),
+    ] = None,
+    out: Annotated[
+        Path, typer.Option("--out", help="Folder for runs, results, tables and figures.")
+    ] = Path("runs/table1"),
+) -> None:
+    """Train every row that learns, evaluate every row, print and write the table beside the
+    paper's values with the claims checked; finished rows are kept, so it resumes."""
+    from rich.console import Console
+
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.experiment.outputs import claim_lines, rich_table
+    from mdrlbt.experiment.plan import RunOptions
+    from mdrlbt.experiment.publish import publish
+    from mdrlbt.experiment.runner import ExperimentInterrupted, run_experiment
+    from mdrlbt.experiment.table_loader import load_table
+
+    console = Console()
+    errors = Console(stderr=True)
+    try:
+        loaded = load_table(table)
+        options = RunOptions(out, budget_scale, episodes, tuple(only or ()))
+        outcomes = run_experiment(
+            loaded, options, lambda line: errors.print(line, markup=False, highlight=False)
+        )
+    except DiagnosticError as error:
+        for diagnostic in error.diagnostics:
+            typer.echo(str(diagnostic), err=True)
+        raise typer.Exit(EXIT_INVALID) from None
+    except (ExperimentInterrupted, KeyboardInterrupt) as error:
+        typer.echo(str(error) or "interrupted; run the same command again to resume", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    published = publish(loaded, options)
+    console.print(rich_table(loaded.table.name, published.lines))
+    for line in claim_lines(published.checks):
+        console.print(line, markup=False, highlight=False)
+    for path in published.files:
+        console.print(f"wrote {path}", markup=False, highlight=False)
+    failed = [outcome for outcome in outcomes if outcome.status in ("failed", "skipped")]
+    if failed:
+        for outcome in failed:
+            typer.echo(f"{outcome.row}: {outcome.status}: {outcome.message}", err=True)
+        raise typer.Exit(EXIT_FAILED)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("experiment")(experiment_command)
