@@ -47,6 +47,8 @@ class Scene:
     """Ray tag index (into ``rays.detectable_tags``) of each geom, ``UNTAGGED`` otherwise;
     one extra last entry, for geom id -1 (a miss), is ``UNTAGGED``."""
     walls: Walls
+    wall_geoms: npt.NDArray[np.intp]
+    """Geom ids of the walls, in the order of ``walls``."""
     decision_seconds: float
 
 
@@ -152,14 +154,17 @@ def _objects(loaded: LoadedTask, model: mujoco.MjModel, problems: list) -> list[
     return bodies
 
 
-def _walls(model: mujoco.MjModel) -> Walls:
+def _wall_geoms(model: mujoco.MjModel) -> npt.NDArray[np.intp]:
     is_wall = (
         (model.geom_group == WALL_GROUP)
         & (model.geom_type == mujoco.mjtGeom.mjGEOM_BOX)
         & (model.body_mocapid[model.geom_bodyid] < 0)
         & (model.body_weldid[model.geom_bodyid] == 0)
     )
-    ids = np.flatnonzero(is_wall)
+    return np.flatnonzero(is_wall)
+
+
+def _walls(model: mujoco.MjModel, ids: npt.NDArray[np.intp]) -> Walls:
     # static geoms of body 0 are in world coordinates; welded bodies are at their body_pos
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
@@ -197,6 +202,7 @@ def build_scene(loaded: LoadedTask) -> Scene:
     bodies = _objects(loaded, model, problems)
     if problems:
         raise DiagnosticError(problems)
+    walls = _wall_geoms(model)
     return Scene(
         model=model,
         agent_body=agent_body,
@@ -207,6 +213,7 @@ def build_scene(loaded: LoadedTask) -> Scene:
         object_mocap=np.array([model.body_mocapid[b] for b in bodies], dtype=np.intp),
         object_home=np.array([model.body_pos[b] for b in bodies], dtype=np.float64),
         geom_ray_tag=_ray_tags(loaded, model, bodies),
-        walls=_walls(model),
+        walls=_walls(model, walls),
+        wall_geoms=walls,
         decision_seconds=float(model.opt.timestep) * loaded.config.substeps,
     )

@@ -25,6 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.sim.contact_gate import ContactGate
 from mdrlbt.sim.copy_view import CopyView
 from mdrlbt.sim.motion import Movers
 from mdrlbt.sim.observations import (
@@ -103,6 +104,10 @@ class World:
             n_envs, len(rules.object_names), len(rules.task_names), len(rules.item_names)
         )
         self.rays = RayFan(scene, config.rays, n_envs)
+        self.contact_gate = ContactGate(
+            scene.model, self.batch, scene.agent_body, scene.wall_geoms, scene.walls,
+            scene.decision_seconds,
+        )  # fmt: skip
         self.movers = Movers(config, scene.walls, n_envs, scene.decision_seconds)
         self.context = RuleContext(config, rules, scene.walls, scene.decision_seconds)
         self.target = np.full(n_envs, NO_TARGET, dtype=np.intp)
@@ -221,6 +226,7 @@ class World:
 
     def step(self) -> None:
         """Advance every copy by one decision (physics substeps, movers, rules, mocap)."""
+        self.contact_gate.update(self.agent_xy, self.agent_velocity)
         self.batch.step(nstep=self.config.substeps)
         self.movers.step(self.state, self.agent_xy, self.rng)
         apply_rules(self.context, self.state, self.agent_xy)
