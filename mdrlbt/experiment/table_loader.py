@@ -59,6 +59,7 @@ def _tags(node: Any, loc: Loc, file: str, root: Any) -> list[Diagnostic]:
     found: list[Diagnostic] = []
     tag = getattr(getattr(node, "tag", None), "value", None)
     if tag is not None:
+        tag = tag.replace("tag:yaml.org,2002:", "!!")
         found.append(
             Diagnostic(
                 position_of(root, loc, file),

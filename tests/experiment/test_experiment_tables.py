@@ -1,0 +1,143 @@
+"""Bad table files give diagnostics at file:line:col (exit 2, no traceback); every tree of
+Table 1 validates and prepares for training."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from mdrlbt.cli import main
+from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.dsl.loader import load_document
+from mdrlbt.experiment import load_table
+
+ROOT = Path(__file__).resolve().parents[2]
+OWN_TREES = (
+    "exp1_sac", "exp1_bt_sac", "exp1_option_ppo", "exp1_option_pre", "exp2_ppo", "exp2_sac",
+    "exp2_bt_ppo", "exp3_ppo", "exp3_sac", "exp3_mixed", "coins_bt_ppo",
+    "coins_bt_ppo_curiosity",
+)  # fmt: skip
+GOOD = """\
+mdrlbt_experiment: 1
+name: t
+rows:
+  - {id: a, experiment: 1, model: BT, tree: bt.yaml}
+  - {id: b, experiment: 1, model: BT_ppo, tree: ppo.yaml, steps: 10}
+"""
+
+
+@pytest.fixture
+def folder(tmp_path: Path) -> Path:
+    shutil.copyfile(ROOT / "trees" / "exp1_bt.yaml", tmp_path / "bt.yaml")
+    shutil.copyfile(ROOT / "trees" / "exp1_bt_ppo.yaml", tmp_path / "ppo.yaml")
+    return tmp_path
+
+
+BAD_TABLES = [
+    (GOOD.replace("steps: 10", "stepz: 10"),
+     "5:59: error: unknown key 'stepz' in rows.1 (did you mean 'steps'? valid: after, "
+     "experiment, id, init_from, model, paper, steps, tree)"),
+    (GOOD.replace("mdrlbt_experiment: 1", "mdrlbt_experiment: 2"),
+     "1:20: error: mdrlbt_experiment: Input should be 1"),
+    (GOOD.replace("id: b", "id: a"),
+     "5:10: error: rows: duplicate id 'a' (its first use is at line 4; give every row its own "
+     "id)"),
+    (GOOD.replace("steps: 10", "steps: 10, after: [c]"),
+     "5:78: error: after: unknown row 'c' (valid: a, b)"),
+    (GOOD.replace("steps: 10", "steps: 10, init_from: {planner: a}"),
+     "5:82: error: init_from: the tree has no brain 'planner' (valid: navigator)\n"
+     "{table}:5:91: error: init_from.planner: row 'a' trains nothing (start from a row with "
+     "'steps:' (a trained run))"),
+    (GOOD.replace("steps: 10", "steps: 10, init_from: {navigator: a}"),
+     "5:93: error: init_from.navigator: row 'a' trains nothing (start from a row with "
+     "'steps:' (a trained run))"),
+    (GOOD.replace(", steps: 10", ""),
+     "5:10: error: row 'b': its tree has learning nodes but no training budget (give the row "
+     "'steps: N' (control steps to train))"),
+    (GOOD.replace("tree: bt.yaml", "tree: nope.yaml"),
+     "4:45: error: tree: no such file 'nope.yaml' (paths are relative to the table file's "
+     "folder ({folder}))"),
+    (GOOD.replace("steps: 10", "steps: -1"),
+     "5:66: error: rows.1.steps: Input should be greater than or equal to 0"),
+    (GOOD.replace("id: a,", "id: a, after: [b],").replace("steps: 10", "steps: 10, after: [a]"),
+     "4:10: error: rows: dependency cycle a -> b -> a (a row can only start from rows that do "
+     "not depend on it)"),
+    (GOOD + "claims:\n  - {text: x, kind: beats, rows: [a], others: [bb]}\n",
+     "7:48: error: others: unknown row 'bb' (did you mean 'b'? valid: a, b)"),
+    (GOOD + "claims:\n  - {text: x, kind: wins, rows: [a]}\n",
+     "7:21: error: claims.0.kind: Input should be 'beats' or 'only_positive'"),
+    (GOOD.replace("name: t", "name: !!python/object:os.system t"),
+     "2:7: error: name: YAML tag '!!python/object:os.system' is not allowed (write plain "
+     "values: mappings, lists, numbers and strings)"),
+    ("rows: [\n", "2:1: error: invalid YAML: expected the node content, but found '<stream end>'"),
+    ("- a\n", "1:1: error: a table file must be a mapping of keys to values (start with "
+     "'mdrlbt_experiment: 1')"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("text", "expected"), BAD_TABLES)
+def test_bad_table_is_a_diagnostic(folder: Path, text: str, expected: str) -> None:
+    path = folder / "table.yaml"
+    path.write_text(text)
+    message = f"{path}:{expected.format(folder=folder, table=path)}"
+    with pytest.raises(DiagnosticError, match=f"^{re.escape(message)}$"):
+        load_table(path)
+
+
+def test_command_prints_diagnostics_and_exits_2(folder: Path, capsys) -> None:
+    path = folder / "table.yaml"
+    path.write_text(GOOD.replace("steps: 10", "stepz: 10").replace("tree: bt", "tree: bad"))
+    with pytest.raises(SystemExit) as exited:
+        main(["experiment", str(path), "--out", str(folder / "out")])
+    assert exited.value.code == 2
+    assert capsys.readouterr().err == (
+        f"{path}:5:59: error: unknown key 'stepz' in rows.1 (did you mean 'steps'? valid: "
+        "after, experiment, id, init_from, model, paper, steps, tree)\n"
+    )
+
+
+def test_unknown_only_row_is_a_diagnostic(folder: Path, capsys) -> None:
+    path = folder / "table.yaml"
+    path.write_text(GOOD)
+    with pytest.raises(SystemExit) as exited:
+        main(["experiment", str(path), "--out", str(folder / "out"), "--only", "bb"])
+    assert exited.value.code == 2
+    assert capsys.readouterr().err == (
+        f"{path}:1:1: error: --only: the table has no row 'bb' (did you mean 'b'? valid: a, b)\n"
+    )
+
+
+def test_table1_loads_and_names_every_tree_once() -> None:
+    loaded = load_table(ROOT / "experiments" / "table1.yaml")
+    trees = [Path(row.tree).stem for row in loaded.table.rows]
+    assert len(trees) == len(set(trees))
+    assert set(OWN_TREES) <= set(trees)
+
+
+@pytest.mark.parametrize("name", OWN_TREES)
+def test_tree_validates(name: str, capsys) -> None:
+    path = ROOT / "trees" / f"{name}.yaml"
+    with pytest.raises(SystemExit) as exited:
+        main(["validate", str(path)])
+    assert exited.value.code == 0
+    assert capsys.readouterr().out == f"{path}: ok\n"
+
+
+@pytest.mark.parametrize("name", OWN_TREES)
+def test_tree_prepares_for_training(name: str) -> None:
+    """Goals, targets, observation groups and action spaces exist in the scenario."""
+    from mdrlbt.training.setup import prepare
+
+    prepared = prepare(ROOT / "trees" / f"{name}.yaml", 1, 0)
+    assert prepared.specs
+
+
+def test_option_pre_navigator_matches_bt_ppo() -> None:
+    """Option_pre starts from BT_ppo's navigator: the same observations and network."""
+    pre = load_document(str(ROOT / "trees" / "exp1_option_pre.yaml")).brains["navigator"]
+    ppo = load_document(str(ROOT / "trees" / "exp1_bt_ppo.yaml")).brains["navigator"]
+    for field in ("observations", "actions", "network_settings"):
+        assert pre.settings.get(field) == ppo.settings.get(field), field
