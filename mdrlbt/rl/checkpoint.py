@@ -9,7 +9,6 @@ or a diverged update never leaves a half-written checkpoint behind.
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 from typing import Protocol
@@ -46,7 +45,6 @@ def save_checkpoint(learner: Checkpointable, path: str | Path) -> Path:
             if hasattr(learner, name)
         },
         "generator": learner.generator.get_state(),
-        "numpy_rng": numpy_rng_state(learner),
         "torch_rng": torch.get_rng_state(),
     }
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -112,25 +110,7 @@ def load_checkpoint(learner: Checkpointable, path: str | Path) -> None:
         current = getattr(learner, name)
         setattr(learner, name, type(current)(value.item()))
     learner.generator.set_state(payload["generator"])
-    restore_numpy_rng(learner, payload["numpy_rng"])
     torch.set_rng_state(payload["torch_rng"])
-
-
-def numpy_rng_state(learner: object) -> torch.Tensor:
-    """The state of ``learner.rng`` (a numpy generator, PPO samples actions with it) as JSON
-    bytes in a uint8 tensor, loadable with ``weights_only`` (its ints exceed 64 bits)."""
-    rng = getattr(learner, "rng", None)
-    if rng is None:
-        return torch.zeros(0, dtype=torch.uint8)
-    encoded = json.dumps(rng.bit_generator.state).encode()
-    return torch.tensor(list(encoded), dtype=torch.uint8)
-
-
-def restore_numpy_rng(learner: object, state: torch.Tensor) -> None:
-    """Inverse of ``numpy_rng_state``; an empty tensor leaves the generator as it is."""
-    rng = getattr(learner, "rng", None)
-    if rng is not None and state.numel():
-        rng.bit_generator.state = json.loads(bytes(state.numpy()).decode())
 
 
 def _check_fits(path: Path, part: str, expected: dict, saved: dict) -> None:

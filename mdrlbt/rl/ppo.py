@@ -77,7 +77,6 @@ class PPO:
         )
         self.policy = self.network.numpy_policy()
         self.log_std = self.network.log_std.detach().numpy()
-        self.rng = np.random.default_rng(seed)
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
         self.buffer = RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space)
         self.signal_reward_means: dict[str, float] = {}
@@ -104,16 +103,20 @@ class PPO:
             if deterministic:
                 actions = np.argmax(log_probs_all, axis=-1)
             else:
-                actions = numpy_gumbel_max(log_probs_all, self.rng)
+                actions = numpy_gumbel_max(log_probs_all, self._uniform(out.shape))
             log_probs = np.take_along_axis(log_probs_all, actions[:, None], -1)[:, 0]
         else:
             log_std = self.log_std
             actions = out
             if not deterministic:
-                noise = self.rng.standard_normal(out.shape, dtype=np.float32)
+                noise = torch.randn(out.shape, generator=self.generator).numpy()
                 actions = out + noise * np.exp(log_std)
             log_probs = numpy_gaussian_log_prob(out, log_std, actions)
         return Decision(actions, log_probs.astype(np.float32, copy=False))
+
+    def _uniform(self, shape: tuple[int, ...]) -> np.ndarray:
+        """Noise from the learner's torch generator, so one saved state covers all sampling."""
+        return torch.rand(shape, generator=self.generator).numpy()
 
     # -- collecting ---------------------------------------------------------------------------
     def record(self, batch: Transitions) -> None:

@@ -88,8 +88,9 @@ def numpy_masked_log_softmax(logits: np.ndarray, mask: np.ndarray | None) -> np.
     return shifted - np.log(np.exp(shifted).sum(axis=-1, keepdims=True))
 
 
-def numpy_gumbel_max(log_probs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    uniform = rng.random(log_probs.shape, dtype=np.float32).clip(1e-12, 1.0 - 1e-7)
+def numpy_gumbel_max(log_probs: np.ndarray, uniform: np.ndarray) -> np.ndarray:
+    """Gumbel-max on numpy rows, given uniform noise of the same shape."""
+    uniform = uniform.clip(1e-12, 1.0 - 1e-7)
     return np.argmax(log_probs - np.log(-np.log(uniform)), axis=-1)
 
 
