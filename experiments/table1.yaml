@@ -10,7 +10,7 @@
 # Finished rows are kept: running the command again resumes where it stopped.
 #
 # Budgets. The paper trained 10^6 to 10^8 steps per row on a GPU machine. These budgets are
-# for a 2-core CPU machine (training runs at about 300-600 control steps per second, SAC
+# for a 2-core CPU machine (training runs at about 300-1000 control steps per second, SAC
 # slower): the whole table, 15 trained rows and 1000 evaluation episodes each, takes about
 # 4-5 hours. They keep the paper's ratios only roughly (the option models train for less, as
 # in the paper; experiments 2 and 3 get more). Scale them all with --budget-scale; evaluate

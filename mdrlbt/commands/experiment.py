@@ -51,6 +51,8 @@ def experiment_command(
     from mdrlbt.experiment.table_loader import load_table
 
     console = Console()
+    if not console.is_terminal:
+        console.width = 160  # a log or a pipe: keep the table's rows on one line each
     errors = Console(stderr=True)
     try:
         loaded = load_table(table)
