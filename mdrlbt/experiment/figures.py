@@ -73,11 +73,11 @@ def plot_training(
     figure, axes = plt.subplots(1, panels, figsize=(6 * panels, 4), layout="constrained")
     axes = np.atleast_1d(axes)
     for row, metrics, options in curves:
-        axes[0].plot(metrics["steps"], metrics["score_mean"], label=row.model)
+        axes[0].plot(metrics["steps"], metrics["score_mean"], marker=".", label=row.model)
         for brain in options:
             column = metrics.get(f"reward_{brain}")
             if column is not None:
-                axes[1].plot(metrics["steps"], column, label=f"{row.model}: {brain}")
+                axes[1].plot(metrics["steps"], column, marker=".", label=f"{row.model}: {brain}")
     axes[0].set(xlabel="training steps", ylabel="mean episode score", title="Episodes")
     if with_options:
         axes[1].set(xlabel="training steps", ylabel="mean return", title="Option nodes")
