@@ -24,8 +24,19 @@ LEARN = NodeType(
     Category.ACTION,
     (
         _BRAIN,
-        PortSpec("goal", str, default="", description="Scenario predicate, e.g. 'reach'."),
-        PortSpec("target", str, default="", description="Object of the goal, e.g. 'victim'."),
+        PortSpec(
+            "goal",
+            str,
+            default="",
+            description='reach | task | complete | "": reach an object, finish a task by '
+            "name, finish every task of the episode, or none (run until halted).",
+        ),
+        PortSpec(
+            "target",
+            str,
+            default="",
+            description="Object of 'reach' (e.g. 'victim') or task of 'task'; unused otherwise.",
+        ),
         PortSpec("max_steps", int, default=0, description="Step limit; 0: none."),
         PortSpec("success_reward", float, default=1.0, description="Reward on success."),
         PortSpec("failure_reward", float, default=-1.0, description="Reward on failure."),
@@ -55,6 +66,24 @@ def _composite(name: str, description: str) -> NodeType:
                 description="'step': choose each next child; 'order': choose a whole order.",
             ),
             PortSpec("time_reward", float, default=0.0, description="Reward per second."),
+            PortSpec(
+                "success_value",
+                float,
+                default=1.0,
+                description="f2 of equation (11): reward of a normal child that succeeded.",
+            ),
+            PortSpec(
+                "failure_value",
+                float,
+                default=-1.0,
+                description="f2 of equation (11): reward of a normal child that failed.",
+            ),
+            PortSpec(
+                "reward_scale",
+                float,
+                default=1.0,
+                description="Factor on every child's reward (equation 12's normalization).",
+            ),
         ),
         1,
         None,

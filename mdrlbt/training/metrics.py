@@ -38,7 +38,9 @@ class EpisodeTally:
 
 
 class MetricsLog:
-    def __init__(self, run_dir: Path, brains: Sequence[Brain], resume: bool) -> None:
+    def __init__(
+        self, run_dir: Path, brains: Sequence[Brain], resume: bool, start_steps: int = 0
+    ) -> None:
         self.path = run_dir / METRICS_FILE
         self.brains = list(brains)
         self.columns = [
@@ -50,6 +52,7 @@ class MetricsLog:
             "steps_per_second",
             *(f"reward_{brain.name}" for brain in self.brains),
             *(f"updates_{brain.name}" for brain in self.brains),
+            *(f"steps_{brain.name}" for brain in self.brains),
         ]
         if not (resume and self.path.is_file()):
             with self.path.open("w", newline="") as out:
@@ -57,13 +60,13 @@ class MetricsLog:
         from torch.utils.tensorboard import SummaryWriter
 
         self.writer = SummaryWriter(str(run_dir / "tensorboard"))
-        self._last_steps: int | None = None
+        self._last_steps = start_steps
         self._last_clock = time.perf_counter()
 
     def write(self, steps: int, tally: EpisodeTally) -> dict[str, float]:
         now = time.perf_counter()
         rate = 0.0
-        if self._last_steps is not None and now > self._last_clock:
+        if now > self._last_clock:
             rate = (steps - self._last_steps) / (now - self._last_clock)
         self._last_steps, self._last_clock = steps, now
         row: dict[str, float] = {
@@ -78,6 +81,7 @@ class MetricsLog:
             mean = brain.take_mean_return()
             row[f"reward_{brain.name}"] = float("nan") if mean is None else mean
             row[f"updates_{brain.name}"] = getattr(brain.learner, "updates", 0)
+            row[f"steps_{brain.name}"] = getattr(brain.learner, "steps", 0)
             for update in brain.updates:
                 for name, value in update.items():
                     self.writer.add_scalar(f"{brain.name}/{name}", value, steps)

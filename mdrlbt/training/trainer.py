@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mdrlbt.learning.brain import Brain
 from mdrlbt.learning.checkpoints import (
     checkpoint_path,
     init_brain,
@@ -35,11 +36,11 @@ from mdrlbt.learning.checkpoints import (
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.metrics import EpisodeTally, MetricsLog
-from mdrlbt.training.run_dir import prepare_run_dir, read_config, write_config
+from mdrlbt.training.run_dir import RunDirError, prepare_run_dir, read_config, write_config
 from mdrlbt.training.setup import Prepared, prepare, start_session
 
 DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml"
-DEFAULT_N_ENVS = 16
+DEFAULT_N_ENVS = 32
 DEFAULT_CHECKPOINT_EVERY = 100_000
 DEFAULT_LOG_EVERY = 10_000
 SYNC_EPISODES = 10
@@ -47,13 +48,28 @@ SYNC_EPISODES = 10
 
 
 @dataclass(frozen=True)
+class BrainProgress:
+    """One brain at a log row: transitions it has seen, mean return of the node options that
+    ended since the last row (NaN when none did), and its updates so far."""
+
+    name: str
+    steps: int
+    reward_mean: float
+    updates: int
+
+
+@dataclass(frozen=True)
 class Progress:
+    """The run at a log row: control steps of all copies, episodes finished in total, mean
+    score and time of the episodes since the last row (NaN when none finished)."""
+
     steps: int
     total_steps: int
     episodes: int
     score_mean: float
     time_mean: float
     steps_per_second: float
+    brains: tuple[BrainProgress, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -91,7 +107,7 @@ def _catch_interrupt() -> Iterator[_Stop]:
 
 def train(
     tree_path: str | Path | None,
-    steps: int,
+    steps: int | None,
     run_dir: str | Path,
     seed: int = 0,
     n_envs: int = DEFAULT_N_ENVS,
@@ -102,7 +118,8 @@ def train(
     checkpoint_every: int | None = None,
     log_every: int = DEFAULT_LOG_EVERY,
 ) -> RunResult:
-    """Train until ``steps`` total control steps (a resumed run counts its earlier steps).
+    """Train until ``steps`` total control steps (a resumed run counts its earlier steps);
+    ``None``: the largest ``max_steps`` of the tree's brains, as ML-Agents trains.
 
     ``checkpoint_every`` defaults to ``DEFAULT_CHECKPOINT_EVERY`` or, with many copies, to
     enough steps for every copy to run ``SYNC_EPISODES`` episodes in between (a checkpoint
@@ -119,6 +136,8 @@ def train(
         checkpoint_every, log_every = config["checkpoint_every"], config["log_every"]
     tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
     prepared = prepare(tree_path, n_envs, seed)
+    if steps is None:
+        steps = max((spec.settings.max_steps for spec in prepared.specs), default=0)
     if checkpoint_every is None:
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
@@ -129,12 +148,19 @@ def train(
     episodes = 0
     if resume_from is not None:
         episodes = _resume(session, prepared, resume_from)
+        if runner.total_steps >= steps:
+            raise RunDirError(
+                f"{run_dir} has already trained {runner.total_steps} steps; pass --steps "
+                f"above {runner.total_steps} to train it further"
+            )
     else:
         _init_brains(session, tree_path, init_from)
         write_config(
             run_dir, tree_path, _config(prepared, seed, n_envs, checkpoint_every, log_every)
         )
-    metrics = MetricsLog(run_dir, list(session.brains.values()), resume_from is not None)
+    metrics = MetricsLog(
+        run_dir, list(session.brains.values()), resume_from is not None, runner.total_steps
+    )
     tally = EpisodeTally(total=episodes)
     next_log = (runner.total_steps // log_every + 1) * log_every
     next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
@@ -150,20 +176,22 @@ def train(
                 next_log += log_every
                 row = metrics.write(runner.total_steps, tally)
                 if progress is not None:
-                    progress(_progress(row, steps))
+                    progress(_progress(row, steps, metrics.brains))
             if runner.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
                 last = _checkpoint(session, prepared, run_dir, tally.total)
     logged = row["steps"] if row else started
     if runner.total_steps > logged:
         row = metrics.write(runner.total_steps, tally)
+        if progress is not None:
+            progress(_progress(row, steps, metrics.brains))
     if last is None or last != checkpoint_path(run_dir, runner.total_steps):
         last = _checkpoint(session, prepared, run_dir, tally.total)
     metrics.close()
     return RunResult(run_dir, runner.total_steps, tally.total, last, stop.requested, row)
 
 
-def _progress(row: dict[str, float], total: int) -> Progress:
+def _progress(row: dict[str, float], total: int, brains: list[Brain]) -> Progress:
     return Progress(
         int(row["steps"]),
         total,
@@ -171,6 +199,15 @@ def _progress(row: dict[str, float], total: int) -> Progress:
         row["score_mean"],
         row["time_mean"],
         row["steps_per_second"],
+        tuple(
+            BrainProgress(
+                brain.name,
+                int(row[f"steps_{brain.name}"]),
+                row[f"reward_{brain.name}"],
+                int(row[f"updates_{brain.name}"]),
+            )
+            for brain in brains
+        ),
     )
 
 

@@ -1,0 +1,173 @@
+"""``mdrlbt train``: train the learning nodes of a tree, with live progress per brain.
+
+With no TREE it trains the default tree (``trees/exp1_bt_ppo.yaml``) into ``runs/default``
+on a short budget, so a first ``mdrlbt train && mdrlbt eval runs/default`` shows a trained
+tree within minutes. A tree's run directory defaults to ``runs/<tree file stem>`` and its
+budget to the largest ``max_steps`` of its brains (as ML-Agents trains).
+
+Exit codes: 0 trained (or stopped by Ctrl-C after writing a checkpoint), 2 a bad tree
+(file:line:col diagnostics), a run directory that cannot be used or a checkpoint that cannot
+be read (one line saying what to do), 1 training diverged.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, NoReturn
+
+import typer
+
+if TYPE_CHECKING:
+    from rich.progress import Progress as RichProgress
+    from rich.progress import TaskID
+
+    from mdrlbt.training import Progress
+
+EXIT_INVALID = 2
+EXIT_FAILED = 1
+DEFAULT_RUN_DIR = Path("runs/default")
+QUICK_STEPS = 300_000
+"""Budget of ``mdrlbt train`` without a tree: a few minutes on two cores."""
+RUNS_DIR = Path("runs")
+
+
+def _fail(message: str, code: int = EXIT_INVALID) -> NoReturn:
+    typer.echo(f"mdrlbt train: {message}", err=True)
+    raise typer.Exit(code)
+
+
+def _number(value: float, digits: int = 2) -> str:
+    return "—" if math.isnan(value) else f"{value:.{digits}f}"
+
+
+class ProgressView:
+    """A rich progress display, shown from the first log row on: one bar for the run and
+    one line per brain."""
+
+    def __init__(self) -> None:
+        self.display: RichProgress | None = None
+        self.run_task: TaskID | None = None
+        self.brain_tasks: dict[str, TaskID] = {}
+
+    def __call__(self, progress: Progress) -> None:
+        display = self.display
+        if display is None:
+            display = self.display = _display()
+            display.start()
+            self.run_task = display.add_task("steps", total=progress.total_steps, info="")
+        assert self.run_task is not None
+        info = (
+            f"{progress.steps_per_second:6.0f} steps/s  score {_number(progress.score_mean, 1)}"
+            f"  time {_number(progress.time_mean, 1)} s  episodes {progress.episodes}"
+        )
+        display.update(self.run_task, completed=progress.steps, info=info)
+        for brain in progress.brains:
+            task = self.brain_tasks.get(brain.name)
+            if task is None:
+                task = display.add_task(f"  {brain.name}", total=None, info="")
+                self.brain_tasks[brain.name] = task
+            info = (
+                f"{brain.steps} steps  reward {_number(brain.reward_mean, 3)}  "
+                f"updates {brain.updates}"
+            )
+            display.update(task, completed=brain.steps, info=info)
+
+    def close(self) -> None:
+        if self.display is not None:
+            self.display.stop()
+
+
+def _display() -> RichProgress:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+    return Progress(
+        TextColumn("[progress.description]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[info]}"),
+        console=Console(stderr=True),
+    )
+
+
+def train_command(
+    tree: Annotated[
+        Path | None,
+        typer.Argument(help="A tree file (default: trees/exp1_bt_ppo.yaml, short budget)."),
+    ] = None,
+    steps: Annotated[
+        int | None,
+        typer.Option(
+            "--steps", min=1, help="Total control steps (default: the brains' max_steps)."
+        ),
+    ] = None,
+    run_dir: Annotated[
+        Path | None,
+        typer.Option("--run-dir", help="Where checkpoints and metrics go (default: runs/<stem>)."),
+    ] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+    envs: Annotated[
+        int | None, typer.Option("--envs", min=1, help="Copies of the scenario trained together.")
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue the run from its latest checkpoint.")
+    ] = False,
+    force: Annotated[
+        bool, typer.Option("--force", help="Delete an existing run directory first.")
+    ] = False,
+    init_from: Annotated[
+        Path | None,
+        typer.Option("--init-from", help="Start brains from a run directory or checkpoint."),
+    ] = None,
+) -> None:
+    """Train the learning nodes of TREE; checkpoints and metrics.csv go to the run directory."""
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
+    from mdrlbt.training import DEFAULT_TREE, RunDirError, train
+    from mdrlbt.training.trainer import DEFAULT_N_ENVS
+
+    if resume and force:
+        _fail("--resume and --force contradict each other (give one)")
+    if resume and init_from is not None:
+        _fail("--init-from starts a new run; a resumed run continues from its own checkpoint")
+    if resume and envs is not None:
+        _fail("--envs cannot change on --resume (the run keeps the copies it started with)")
+    if run_dir is None:
+        run_dir = DEFAULT_RUN_DIR if tree is None else RUNS_DIR / tree.stem
+    if tree is None and steps is None and not resume:
+        steps = QUICK_STEPS
+    view = ProgressView()
+    try:
+        result = train(
+            DEFAULT_TREE if tree is None else tree,
+            steps,
+            run_dir,
+            seed=seed,
+            n_envs=DEFAULT_N_ENVS if envs is None else envs,
+            resume=resume,
+            force=force,
+            init_from=init_from,
+            progress=view,
+        )
+    except DiagnosticError as error:
+        for diagnostic in error.diagnostics:
+            typer.echo(str(diagnostic), err=True)
+        raise typer.Exit(EXIT_INVALID) from None
+    except (RunDirError, CheckpointError) as error:
+        _fail(str(error))
+    except TrainingDiverged as error:
+        _fail(str(error), EXIT_FAILED)
+    finally:
+        view.close()
+    score = _number(result.last_metrics.get("score_mean", math.nan), 1)
+    stopped = " (interrupted)" if result.interrupted else ""
+    typer.echo(
+        f"{result.run_dir}: {result.steps} steps, {result.episodes} episodes, last score "
+        f"{score}{stopped}; checkpoint {result.checkpoint}"
+    )
+    typer.echo(f"evaluate it with: mdrlbt eval {result.run_dir}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("train")(train_command)

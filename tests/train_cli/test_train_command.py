@@ -1,0 +1,325 @@
+"""``mdrlbt train`` and ``mdrlbt plot``: exit codes, exact messages, a tiny run, resuming."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import pytest
+import torch
+import typer
+from typer.testing import CliRunner
+
+from mdrlbt.cli_sim import register as register_eval
+from mdrlbt.commands.plot import register as register_plot
+from mdrlbt.commands.train import register as register_train
+from mdrlbt.training import Progress, train
+
+TREE = """\
+mdrlbt: 1
+name: tiny
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {batch_size: 32, buffer_size: 128, num_epoch: 1}
+    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}
+    max_steps: 300
+root:
+  Sequence:
+    children:
+      - Learn: {brain: navigator, goal: reach, target: victim}
+      - Learn: {brain: navigator, goal: reach, target: fire}
+"""
+SUMMARY = re.compile(
+    r"(?P<run>\S+): (?P<steps>\d+) steps, (?P<episodes>\d+) episodes, last score "
+    r"(?P<score>-?\d+\.\d|—); checkpoint (?P<checkpoint>\S+)"
+)
+
+
+@pytest.fixture(autouse=True)
+def one_torch_thread():  # noqa: ANN201
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
+@pytest.fixture(scope="module")
+def app() -> typer.Typer:
+    app = typer.Typer(pretty_exceptions_enable=False)
+    app.callback()(lambda: None)
+    for register in (register_train, register_plot, register_eval):
+        register(app)
+    return app
+
+
+@pytest.fixture
+def tree(tmp_path: Path) -> Path:
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TREE)
+    return path
+
+
+def run_cli(app: typer.Typer, *args: str | Path) -> tuple[int, str, str]:
+    result = CliRunner().invoke(app, [str(a) for a in args])
+    return result.exit_code, result.stdout, result.stderr
+
+
+def summary_of(stdout: str) -> re.Match[str]:
+    first, second = stdout.splitlines()
+    found = SUMMARY.fullmatch(first)
+    assert found is not None, first
+    assert second == f"evaluate it with: mdrlbt eval {found['run']}"
+    return found
+
+
+def metric_steps(run: Path) -> list[int]:
+    with (run / "metrics.csv").open(newline="") as rows:
+        return [int(row["steps"]) for row in csv.DictReader(rows)]
+
+
+def test_a_tree_trains_into_runs_stem_for_its_brains_max_steps(
+    app: typer.Typer, tree: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli(app, "train", tree, "--envs", "4", "--seed", "3")
+    assert (code, err.count("Traceback")) == (0, 0), err
+    found = summary_of(out)
+    run = Path("runs/tiny")
+    assert (found["run"], found["steps"]) == (str(run), "300")
+    assert found["checkpoint"] == str(run / "checkpoints" / "step_000000000300.pt")
+    assert sorted(p.name for p in run.iterdir()) == [
+        "checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml",
+    ]  # fmt: skip
+    assert metric_steps(run) == [300]
+
+
+def test_resume_continues_the_run_to_the_new_budget(
+    app: typer.Typer, tree: Path, tmp_path: Path
+) -> None:
+    run = tmp_path / "run"
+    first = run_cli(app, "train", tree, "--steps", "200", "--envs", "4", "--run-dir", run)
+    assert first[0] == 0, first[2]
+    code, out, err = run_cli(app, "train", "--resume", "--steps", "400", "--run-dir", run)
+    assert code == 0, err
+    assert summary_of(out)["steps"] == "400"
+    assert metric_steps(run) == [200, 400]
+    names = sorted(p.name for p in (run / "checkpoints").iterdir())
+    assert names == ["step_000000000200.pt", "step_000000000400.pt"]
+
+
+def test_a_trained_run_evaluates_through_eval(app: typer.Typer, tree: Path, tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    assert run_cli(app, "train", tree, "--steps", "100", "--envs", "2", "--run-dir", run)[0] == 0
+    code, out, err = run_cli(app, "eval", run, "--episodes", "3", "--envs", "3", "--json")
+    assert code == 0, err
+    assert '"episodes": 3' in out
+
+
+def write_run(app: typer.Typer, tree: Path, run: Path) -> None:
+    code, _, err = run_cli(app, "train", tree, "--steps", "100", "--envs", "2", "--run-dir", run)
+    assert code == 0, err
+
+
+RUN_DIR_ERRORS = [
+    (
+        "exists",
+        ["--steps", "100"],
+        "mdrlbt train: run directory {run} already exists; pass --force to overwrite it or "
+        "--resume to continue it",
+    ),
+    (
+        "trained",
+        ["--resume", "--steps", "100"],
+        "mdrlbt train: {run} has already trained 100 steps; pass --steps above 100 to train "
+        "it further",
+    ),
+    (
+        "damaged",
+        ["--resume", "--steps", "200"],
+        "mdrlbt train: checkpoint {checkpoint}: is damaged or not an mdrlbt checkpoint "
+        "(resume from an earlier one)",
+    ),
+    (
+        "no config",
+        ["--resume"],
+        "mdrlbt train: {run} is not a run directory (no config.json)",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("case", "args", "message"), RUN_DIR_ERRORS, ids=[c[0] for c in RUN_DIR_ERRORS]
+)
+def test_run_directories_that_cannot_be_used_exit_2_with_one_line(
+    app: typer.Typer, tree: Path, tmp_path: Path, case: str, args: list[str], message: str
+) -> None:
+    run = tmp_path / "run"
+    write_run(app, tree, run)
+    checkpoint = run / "checkpoints" / "step_000000000100.pt"
+    if case == "damaged":
+        checkpoint.write_bytes(b"not a checkpoint")
+    if case == "no config":
+        (run / "config.json").unlink()
+    code, out, err = run_cli(app, "train", tree, "--run-dir", run, *args)
+    assert (code, out) == (2, "")
+    assert err.splitlines() == [message.format(run=run, checkpoint=checkpoint)]
+
+
+def test_resume_without_a_checkpoint_says_to_start_it_fresh(
+    app: typer.Typer, tree: Path, tmp_path: Path
+) -> None:
+    run = tmp_path / "run"
+    write_run(app, tree, run)
+    for checkpoint in (run / "checkpoints").iterdir():
+        checkpoint.unlink()
+    code, _, err = run_cli(app, "train", "--resume", "--run-dir", run)
+    assert code == 2
+    assert err.splitlines() == [
+        f"mdrlbt train: cannot resume {run}: it holds no checkpoint (start it without --resume)"
+    ]
+
+
+def test_force_replaces_an_existing_run(app: typer.Typer, tree: Path, tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    write_run(app, tree, run)
+    (run / "notes.txt").write_text("old")
+    code, out, err = run_cli(
+        app, "train", tree, "--steps", "50", "--envs", "2", "--run-dir", run, "--force"
+    )
+    assert code == 0, err
+    assert summary_of(out)["steps"] == "50"
+    assert not (run / "notes.txt").exists()
+
+
+CONFLICTS = [
+    (
+        ["--resume", "--force"],
+        "mdrlbt train: --resume and --force contradict each other (give one)",
+    ),
+    (
+        ["--resume", "--init-from", "runs/other"],
+        "mdrlbt train: --init-from starts a new run; a resumed run continues from its own "
+        "checkpoint",
+    ),
+    (
+        ["--resume", "--envs", "8"],
+        "mdrlbt train: --envs cannot change on --resume (the run keeps the copies it started with)",
+    ),
+]
+
+
+@pytest.mark.parametrize(("args", "message"), CONFLICTS)
+def test_contradicting_options_exit_2(
+    app: typer.Typer, tmp_path: Path, args: list[str], message: str
+) -> None:
+    code, out, err = run_cli(app, "train", "--run-dir", tmp_path / "run", *args)
+    assert (code, out, err.splitlines()) == (2, "", [message])
+
+
+def test_init_from_a_run_without_checkpoints_exits_2(
+    app: typer.Typer, tree: Path, tmp_path: Path
+) -> None:
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    args = ["--steps", "50", "--envs", "2", "--run-dir", tmp_path / "run", "--init-from", empty]
+    code, _, err = run_cli(app, "train", tree, *args)
+    assert code == 2
+    assert err.splitlines() == [
+        f"mdrlbt train: checkpoint {empty}: holds no checkpoint (checkpoints/*.pt)"
+    ]
+
+
+BAD_TREES = [
+    (
+        "observations: [target, self]",
+        "observations: [target, selfie]",
+        "{tree}:7:5: error: brain 'navigator': unknown observation group 'selfie' (valid "
+        "groups: rays, self, target, tasks, targets)",
+    ),
+    (
+        "target: fire}",
+        "target: water}",
+        "{tree}:16:48: error: Learn: goal 'reach': no task reaches 'water' (valid: criminal, "
+        "fire, victim)",
+    ),
+    (
+        "actions: move4",
+        "actions: move5",
+        "{tree}:8:5: error: brain 'navigator': unknown action space 'move5' (valid action "
+        "spaces: move4, thrust_turn)",
+    ),
+]
+
+
+@pytest.mark.parametrize(("old", "new", "message"), BAD_TREES)
+def test_bad_trees_print_diagnostics_and_exit_2(
+    app: typer.Typer, tmp_path: Path, old: str, new: str, message: str
+) -> None:
+    tree = tmp_path / "bad.yaml"
+    tree.write_text(TREE.replace(old, new))
+    code, out, err = run_cli(app, "train", tree, "--run-dir", tmp_path / "run")
+    assert (code, out) == (2, "")
+    assert err.splitlines() == [message.format(tree=tree)]
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_missing_tree_file_is_a_diagnostic(app: typer.Typer, tmp_path: Path) -> None:
+    missing = tmp_path / "missing.yaml"
+    code, _, err = run_cli(app, "train", missing, "--run-dir", tmp_path / "run")
+    assert code == 2
+    assert err.splitlines() == [f"{missing}:1:1: error: file not found (check the path)"]
+
+
+def test_progress_reports_every_brain(tree: Path, tmp_path: Path) -> None:
+    seen: list[Progress] = []
+    train(tree, 240, tmp_path / "run", n_envs=4, progress=seen.append, log_every=120)
+    assert [p.steps for p in seen] == [120, 240]
+    (brain,) = seen[-1].brains
+    assert (brain.name, brain.updates) == ("navigator", 1)  # one buffer of 128 transitions
+    assert 128 <= brain.steps <= 240
+
+
+def test_plot_writes_a_png_of_several_runs(app: typer.Typer, tree: Path, tmp_path: Path) -> None:
+    runs = [tmp_path / "a", tmp_path / "b"]
+    for run in runs:
+        write_run(app, tree, run)
+    out = tmp_path / "curves.png"
+    code, stdout, err = run_cli(app, "plot", *runs, "--out", out)
+    assert code == 0, err
+    assert stdout.splitlines() == [f"{out}: curves of a, b"]
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+PLOT_ERRORS = [
+    ("missing", "mdrlbt plot: {run} has no metrics.csv (train it first with mdrlbt train)"),
+    (
+        "header only",
+        "mdrlbt plot: {csv}: no rows yet (the first is written after one log interval)",
+    ),
+    ("short row", "mdrlbt plot: {csv}:2: 2 values, the header has 3"),
+    ("text", "mdrlbt plot: {csv}:2: score_mean is 'high', not a number"),
+]
+PLOT_FILES = {
+    "header only": "steps,episodes,score_mean\n",
+    "short row": "steps,episodes,score_mean\n100,4\n",
+    "text": "steps,episodes,score_mean\n100,4,high\n",
+}
+
+
+@pytest.mark.parametrize(("case", "message"), PLOT_ERRORS, ids=[c[0] for c in PLOT_ERRORS])
+def test_plot_of_unreadable_metrics_exits_2(
+    app: typer.Typer, tmp_path: Path, case: str, message: str
+) -> None:
+    run = tmp_path / "run"
+    run.mkdir()
+    if case in PLOT_FILES:
+        (run / "metrics.csv").write_text(PLOT_FILES[case])
+    code, _, err = run_cli(app, "plot", run, "--out", tmp_path / "c.png")
+    assert code == 2
+    assert err.splitlines() == [message.format(run=run, csv=run / "metrics.csv")]
+    assert not (tmp_path / "c.png").exists()
