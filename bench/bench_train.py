@@ -6,8 +6,8 @@ PPO on the same fire_rescue_1 task, side by side, one run.
 
 Both sides train the same number of copies (32) with the same PPO sizes: 8192-step rollouts
 (256 per copy), 3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation
-normalization, one torch thread each. mdrlbt runs the behavior tree (three ``Learn`` nodes,
-rays, target, self); SB3 runs the flat gym task through ``mdrlbt.sim.sb3_vec_env`` (rays,
+normalization, one torch thread and one OpenBLAS thread each. mdrlbt runs the behavior tree
+(three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through ``mdrlbt.sim.sb3_vec_env`` (rays,
 self, tasks, targets: a larger observation, the same physics and ray casts). steps/s counts
 env-steps (control steps of all copies) per wall-clock second, collection and updates, from
 construction to the end of training; rounds alternate the sides and the median is printed.
@@ -16,12 +16,17 @@ construction to the end of training; rounds alternate the sides and the median i
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
-import torch
+# as the mdrlbt commands do (mdrlbt/commands/__init__.py): numpy's OpenBLAS threads spin
+# against MuJoCo's on two cores; set before numpy loads, for both sides alike
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import torch  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
