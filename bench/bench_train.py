@@ -7,10 +7,11 @@ PPO on the same fire_rescue_1 task, side by side, one run.
 Both sides train the same number of copies (32) with the same PPO sizes: 8192-step rollouts
 (256 per copy), 3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation
 normalization, one torch thread and one OpenBLAS thread each. mdrlbt runs the behavior tree
-(three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through ``mdrlbt.sim.sb3_vec_env`` (rays,
-self, tasks, targets: a larger observation, the same physics and ray casts). steps/s counts
-env-steps (control steps of all copies) per wall-clock second, collection and updates, from
-construction to the end of training; rounds alternate the sides and the median is printed.
+(three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through
+``mdrlbt.sim.sb3_vec_env`` (rays, self, tasks, targets: a larger observation, the same
+physics and ray casts). steps/s counts env-steps (control steps of all copies) per
+wall-clock second, collection and updates, from construction to the end of training;
+rounds alternate the sides and the median is printed.
 """
 
 from __future__ import annotations
