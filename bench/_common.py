@@ -71,4 +71,4 @@ def parse_flags(sections: Sequence[str], description: str) -> argparse.Namespace
     return flags
 
 
-console = Console()
+console = Console(width=120)
