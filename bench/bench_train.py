@@ -10,8 +10,9 @@ normalization, one torch thread and one OpenBLAS thread each. mdrlbt runs the be
 (three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through
 ``mdrlbt.sim.sb3_vec_env`` (rays, self, tasks, targets: a larger observation, the same
 physics and ray casts). steps/s counts env-steps (control steps of all copies) per
-wall-clock second, collection and updates, from construction to the end of training;
-rounds alternate the sides and the median is printed.
+wall-clock second, collection and updates, from construction to the end of training,
+after an untimed warm-up of both; rounds alternate the sides and the median is printed.
+The physics and the ray casts (the same calls on both sides) bound what either can reach.
 """
 
 from __future__ import annotations
@@ -89,6 +90,10 @@ def main() -> None:
     steps = flags.steps or (16_384 if flags.quick else 65_536)
     rounds = flags.rounds or (1 if flags.quick else 2)
     torch.set_num_threads(1)
+    # untimed warm-up of both sides: the first optimizer loads torch._dynamo (seconds), and
+    # whichever side ran first would pay for it
+    mdrlbt_round(2048, 99)
+    sb3_round(2048, 99)
     speeds: dict[str, list[float]] = {"mdrlbt train (BT_ppo tree)": [], "Stable-Baselines3 PPO": []}
     for round_index in range(rounds):
         sides = [("mdrlbt train (BT_ppo tree)", mdrlbt_round), ("Stable-Baselines3 PPO", sb3_round)]

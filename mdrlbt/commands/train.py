@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 EXIT_INVALID = 2
 EXIT_FAILED = 1
 DEFAULT_RUN_DIR = Path("runs/default")
-QUICK_STEPS = 300_000
+QUICK_STEPS = 400_000
 """Budget of ``mdrlbt train`` without a tree: a few minutes on two cores."""
 RUNS_DIR = Path("runs")
 
