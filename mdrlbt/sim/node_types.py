@@ -8,16 +8,16 @@ are the keys of the scenario's task.yaml; nodes resolve them to indices when bui
 
 from __future__ import annotations
 
-from mdrlbt.bt.registry import _DEFAULT, Category, NodeType, PortSpec
+from mdrlbt.bt.registry import _DEFAULT, Category, Direction, NodeType, PortSpec
 
 _IMPLEMENTATIONS = "mdrlbt.sim.nodes"
 
 
-def _lazy(class_name: str):  # noqa: ANN202 - a zero-argument factory, see NodeType
+def _lazy(class_name: str, module: str = _IMPLEMENTATIONS):  # noqa: ANN202 - see NodeType
     def load() -> type:
         import importlib
 
-        return getattr(importlib.import_module(_IMPLEMENTATIONS), class_name)
+        return getattr(importlib.import_module(module), class_name)
 
     return load
 
@@ -25,6 +25,9 @@ def _lazy(class_name: str):  # noqa: ANN202 - a zero-argument factory, see NodeT
 _TASK = PortSpec("task", str, description="a task of the scenario's task.yaml")
 _ITEM = PortSpec("item", str, description="an item object (extinguisher) of task.yaml")
 _OBJECT = PortSpec("object", str, description="an object of the scenario's task.yaml")
+_OBJECTS = PortSpec(
+    "objects", str, description="objects of the scenario's task.yaml, separated by commas"
+)
 
 SCENARIO_NODE_TYPES = (
     NodeType(
@@ -77,6 +80,23 @@ SCENARIO_NODE_TYPES = (
         description="Scripted navigation to the object around the walls, keeping out of "
         "zones the rules forbid (the hand-written BT baseline); Running while moving, "
         "Success when reached, Failure if absent or unreachable.",
+    ),
+    NodeType(
+        "SetNearest",
+        Category.ACTION,
+        (
+            _OBJECTS,
+            PortSpec(
+                "output_key",
+                str,
+                Direction.OUTPUT,
+                description="blackboard entry that receives the chosen object's name",
+            ),
+        ),
+        factory=_lazy("SetNearest", "mdrlbt.sim.nearest"),
+        description="Write the nearest listed object (by path around the walls) that is "
+        "present, reachable and worth visiting now (its task open and doable with the items "
+        "held, or an item a pending task needs); Failure when there is none.",
     ),
 )
 

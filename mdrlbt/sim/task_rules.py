@@ -244,3 +244,27 @@ def apply_rules(context: RuleContext, state: EpisodeState, agent_xy: np.ndarray)
     reward += reward_spec.wall_contact * wall_onsets
     reward += violation_onsets @ context.violation_reward
     state.episode_return += reward
+
+
+def worth_visiting(rules: TaskRules, state: EpisodeState, rows: npt.ArrayLike) -> BoolArray:
+    """(R, O): objects whose visit makes progress now in each of ``rows``, by the rules above.
+
+    A task's object is worth it while its task is pending, its stage is open and, if it
+    needs an item, a fitting one is held; an item while it fits a pending task that needs an
+    item and has none fitting held; any other object always (visibility is checked apart)."""
+    pending = state.required[rows] & ~state.done[rows]
+    fitting = (state.holding[rows].astype(np.float64) @ rules.fits) > 0
+    lowest = np.where(pending, rules.task_stage, CLOSED_STAGE).min(axis=1, initial=CLOSED_STAGE)
+    is_open = rules.task_stage <= lowest[:, None]
+    doable = pending & is_open & (~rules.task_needs_item | fitting)
+    lacking = pending & rules.task_needs_item & ~fitting
+    objects = len(rules.object_names)
+    reaches = np.zeros((len(rules.task_names), objects))
+    reaches[np.arange(len(rules.task_names)), rules.task_object] = 1.0
+    worth = np.ones((len(pending), objects), dtype=bool)
+    task_objects = reaches.any(axis=0)
+    worth[:, task_objects] = ((doable.astype(np.float64) @ reaches) > 0)[:, task_objects]
+    if len(rules.item_names):
+        item_worth = (lacking.astype(np.float64) @ rules.fits.T) > 0
+        worth[:, rules.item_object] &= item_worth
+    return worth

@@ -24,7 +24,6 @@ import mujoco.batch
 import numpy as np
 import numpy.typing as npt
 
-from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.sim.contact_gate import ContactGate
 from mdrlbt.sim.copy_view import CopyView
 from mdrlbt.sim.motion import Movers
@@ -37,6 +36,9 @@ from mdrlbt.sim.observations import (
 )
 from mdrlbt.sim.placement import Footprints, Region, place
 from mdrlbt.sim.rays import RayFan
+from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR as SCENARIOS_DIR
+from mdrlbt.sim.scenario_catalog import scenario_names as scenario_names
+from mdrlbt.sim.scenario_catalog import task_path
 from mdrlbt.sim.scene import build_scene
 from mdrlbt.sim.task_loader import load_task
 from mdrlbt.sim.task_rules import (
@@ -48,36 +50,9 @@ from mdrlbt.sim.task_rules import (
     score,
 )
 
-SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 HIDDEN_Z = -50.0
 """Height of hidden objects: far below the floor, out of every ray's plane."""
 MOVE4 = ("forward", "backward", "turn_left", "turn_right")
-
-
-def scenario_names() -> list[str]:
-    return sorted(p.parent.name for p in SCENARIOS_DIR.glob("*/task.yaml"))
-
-
-def task_path(scenario: str | Path) -> Path:
-    """The task.yaml of a scenario name (``fire_rescue_1``), a folder or a task file."""
-    given = Path(scenario)
-    if given.is_file():
-        return given
-    if (given / "task.yaml").is_file():
-        return given / "task.yaml"
-    named = SCENARIOS_DIR / str(scenario) / "task.yaml"
-    if named.is_file():
-        return named
-    raise DiagnosticError(
-        [
-            Diagnostic(
-                SourcePos(str(scenario), 1, 1),
-                f"unknown scenario {str(scenario)!r}",
-                "valid: " + ", ".join(scenario_names()),
-                code="scenario",
-            )
-        ]
-    )
 
 
 class World:
