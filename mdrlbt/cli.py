@@ -89,8 +89,9 @@ def _file_diagnostics(path: str) -> list[Diagnostic]:
     if doc is None or has_errors(diagnostics):
         return diagnostics
     from mdrlbt.compiler import check
+    from mdrlbt.sim.tree_checks import scenario_checks
 
-    return diagnostics + check(doc)
+    return diagnostics + check(doc) + scenario_checks(doc)
 
 
 @app.command()

@@ -215,12 +215,13 @@ def _learning_nodes(doc: Any, registry: Any) -> list[Any]:
 
 def load_plain_tree(path: str) -> tuple[Any, Any]:
     """The document and compiled blueprint of a tree of normal nodes; ``DiagnosticError``
-    for any problem with the file, its scenario or its scenario names."""
+    for any problem with the file, its scenario or its scenario names (checked without
+    building the world: ``tree_checks.scenario_checks``)."""
     from mdrlbt.bt.registry import default_registry
     from mdrlbt.compiler import compile_tree
     from mdrlbt.dsl.loader import has_errors, read_document
-    from mdrlbt.sim.tree_checks import missing_scenario, unknown_scenario
-    from mdrlbt.sim.world import scenario_names
+    from mdrlbt.sim.scenario_catalog import scenario_names
+    from mdrlbt.sim.tree_checks import missing_scenario, scenario_checks
 
     doc, diagnostics = read_document(path)
     if doc is None or has_errors(diagnostics):
@@ -239,11 +240,11 @@ def load_plain_tree(path: str) -> tuple[Any, Any]:
                 for node in sorted(learning, key=lambda n: (n.pos.line, n.pos.column))
             ]
         )
-    valid = scenario_names()
     if doc.scenario is None:
-        raise DiagnosticError([missing_scenario(doc, valid)])
-    if doc.scenario not in valid and not Path(doc.scenario).exists():
-        raise DiagnosticError([unknown_scenario(doc, valid)])
+        raise DiagnosticError([missing_scenario(doc, scenario_names())])
+    problems = scenario_checks(doc)
+    if problems:
+        raise DiagnosticError(problems)
     return doc, blueprint
 
 
@@ -264,14 +265,10 @@ def prepare(path: str, envs: int, seed: int) -> PreparedRun:
         return _prepare_run_directory(path, envs, seed)
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
-    from mdrlbt.sim.tree_checks import check_scenario_names
     from mdrlbt.sim.world import World
 
     doc, blueprint = load_plain_tree(path)
     world = World(doc.scenario, envs, seed=seed)
-    problems = check_scenario_names(doc, world.rules, world.config.scenario)
-    if problems:
-        raise DiagnosticError(problems)
     actions = np.zeros(envs, dtype=np.int64)
     navigator = Navigator(world, actions)
     contexts = [TreeContext(world, i, navigator) for i in range(envs)]

@@ -36,22 +36,11 @@ from mdrlbt.bt.ports import Constant
 from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS, Status
 from mdrlbt.sim.copy_view import CopyView
 from mdrlbt.sim.navigator import grid_for
+from mdrlbt.sim.scenario_catalog import split_names
 from mdrlbt.sim.task_rules import worth_visiting
 
 if TYPE_CHECKING:
     from mdrlbt.sim.world import World
-
-SEPARATOR = ","
-
-
-def split_names(text: str) -> list[tuple[int, str]]:
-    """``(offset, name)`` of each comma-separated name of ``text``, spaces trimmed."""
-    found, start = [], 0
-    for part in text.split(SEPARATOR):
-        stripped = part.strip()
-        found.append((start + len(part) - len(part.lstrip()), stripped))
-        start += len(part) + len(SEPARATOR)
-    return found
 
 
 def object_indices(text: str, world: World, label: str) -> npt.NDArray[np.intp]:

@@ -23,6 +23,18 @@ GOAL_PREDICATES = ("reach", "task", "complete")
 """Goals of a ``Learn`` node: reach an object (the task that reaches it), finish a task by
 name, or complete every task the episode requires; an empty goal never holds."""
 
+NAME_SEPARATOR = ","
+"""Between the names of a list port (``SetNearest``'s ``objects``)."""
+
+
+def split_names(text: str) -> list[tuple[int, str]]:
+    """``(offset, name)`` of each comma-separated name of ``text``, spaces trimmed."""
+    found, start = [], 0
+    for part in text.split(NAME_SEPARATOR):
+        found.append((start + len(part) - len(part.lstrip()), part.strip()))
+        start += len(part) + len(NAME_SEPARATOR)
+    return found
+
 
 def scenario_names() -> list[str]:
     return sorted(p.parent.name for p in SCENARIOS_DIR.glob("*/task.yaml"))

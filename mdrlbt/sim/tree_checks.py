@@ -1,24 +1,56 @@
-"""Checks of a tree against the scenario it names: every task, item and object a scenario
-node names must exist in that scenario's task.yaml (the compiler knows node types and
-ports, not scenarios, so this runs where a world is built: ``mdrlbt eval``, ``render``)."""
+"""Checks of a tree against the scenario it names, without MuJoCo (``mdrlbt validate``).
+
+The compiler knows node types and ports, not scenarios. These checks read the scenario's
+task.yaml (``scenario_catalog``) and report, each at its place in the tree file with the
+valid choices: an unknown scenario; a scenario node's task, item or object (and each name
+of ``SetNearest``'s list) that the scenario does not have; a ``Learn`` node's goal and
+target; a brain's observation groups and action space. ``scenario_checks`` runs them all;
+``mdrlbt validate``, ``eval`` and ``train`` share them.
+"""
 
 from __future__ import annotations
 
 import re
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Protocol
 
-from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
-from mdrlbt.dsl.model import NodeDoc, TreeDocument
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.model import Attribute, NodeDoc, TreeDocument
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
+from mdrlbt.sim.scenario_catalog import (
+    GOAL_PREDICATES,
+    NameTable,
+    find_task_file,
+    name_table,
+    scenario_names,
+    split_names,
+)
 from mdrlbt.sim.task_loader import did_you_mean
-from mdrlbt.sim.task_rules import TaskRules
 
 _NAMED_PORTS = ("task", "item", "object")
+_LIST_PORTS = {"objects": "object"}
+"""Ports holding comma-separated names, and the kind of each name."""
 _SCENARIO_KINDS = {
-    node_type.name: tuple(p.name for p in node_type.ports if p.name in _NAMED_PORTS)
+    node_type.name: tuple(
+        p.name for p in node_type.ports if p.name in _NAMED_PORTS or p.name in _LIST_PORTS
+    )
     for node_type in SCENARIO_NODE_TYPES
 }
+LEARN_KIND = "Learn"
+
+
+class Names(Protocol):
+    """The name tables a scenario node may refer to (``NameTable`` or ``TaskRules``)."""
+
+    @property
+    def object_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def task_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def item_names(self) -> tuple[str, ...]: ...
 
 
 def _nodes(doc: TreeDocument) -> Iterator[NodeDoc]:
@@ -29,38 +61,128 @@ def _nodes(doc: TreeDocument) -> Iterator[NodeDoc]:
         stack.extend(reversed(node.children))
 
 
-def _choices(rules: TaskRules, port: str) -> tuple[str, ...]:
-    if port == "task":
-        return rules.task_names
-    if port == "item":
-        return rules.item_names
-    return rules.object_names
+def _choices(names: Names, kind: str) -> tuple[str, ...]:
+    if kind == "task":
+        return names.task_names
+    if kind == "item":
+        return names.item_names
+    return names.object_names
 
 
-def check_scenario_names(doc: TreeDocument, rules: TaskRules, scenario: str) -> list[Diagnostic]:
+def _is_reference(value: str) -> bool:
+    return value.strip().startswith("{")
+
+
+def _listed(attribute: Attribute) -> Iterator[tuple[SourcePos, str]]:
+    """Each comma-separated name of a list port, at its own column."""
+    for offset, name in split_names(attribute.value):
+        yield attribute.pos_at(offset), name
+
+
+def check_scenario_names(doc: TreeDocument, names: Names, scenario: str) -> list[Diagnostic]:
     """A diagnostic for every scenario node port naming nothing of ``scenario``."""
     problems: list[Diagnostic] = []
     for node in _nodes(doc):
         for port in _SCENARIO_KINDS.get(node.kind, ()):
             attribute = node.attrs.get(port)
-            if attribute is None or attribute.value.startswith("{"):
+            if attribute is None or _is_reference(attribute.value):
                 continue
-            choices = _choices(rules, port)
-            if attribute.value in choices:
-                continue
-            if choices:
-                hint = did_you_mean(attribute.value, choices)
-            else:
-                hint = f"scenario {scenario} has no {port}s"
+            kind = _LIST_PORTS.get(port, port)
+            choices = _choices(names, kind)
+            given = (
+                list(_listed(attribute))
+                if port in _LIST_PORTS
+                else [(attribute.pos, attribute.value)]
+            )
+            for pos, name in given:
+                if name in choices:
+                    continue
+                hint = did_you_mean(name, choices) if choices else f"{scenario} has no {kind}s"
+                problems.append(
+                    Diagnostic(
+                        pos,
+                        f"{node.kind}: {kind} {name!r} is not in scenario {scenario}",
+                        hint,
+                        code="scenario-name",
+                    )
+                )
+    return problems
+
+
+def _goal_problem(node: NodeDoc, names: NameTable) -> Diagnostic | None:
+    goal, target = node.attrs.get("goal"), node.attrs.get("target")
+    predicate = goal.value if goal is not None else ""
+    if predicate == "" or predicate == "complete" or _is_reference(predicate):
+        return None
+    if predicate not in GOAL_PREDICATES:
+        return Diagnostic(
+            goal.pos if goal is not None else node.pos,
+            f"Learn: unknown goal {predicate!r}",
+            did_you_mean(predicate, GOAL_PREDICATES),
+            code="learning-goal",
+        )
+    aim = target.value if target is not None else ""
+    if _is_reference(aim):
+        return None
+    choices = names.reach_targets if predicate == "reach" else names.task_names
+    if aim in choices:
+        return None
+    what = "an object a task reaches" if predicate == "reach" else "a task"
+    return Diagnostic(
+        target.pos if target is not None else node.pos,
+        f"Learn: goal {predicate!r} needs {what} of scenario {names.scenario} as its target, "
+        f"got {aim!r}",
+        did_you_mean(aim, choices),
+        code="learning-goal",
+    )
+
+
+def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic]:
+    """``Learn`` goals and targets, and the brains' observation groups and action spaces."""
+    problems = [
+        found
+        for node in _nodes(doc)
+        if node.kind == LEARN_KIND and (found := _goal_problem(node, names)) is not None
+    ]
+    for brain in doc.brains.values():
+        groups = brain.settings.get("observations")
+        for index, group in enumerate(groups if isinstance(groups, list) else []):
+            if isinstance(group, str) and group not in names.observation_groups:
+                pos = brain.key_pos.get(f"observations.{index}", brain.key_pos.get("observations"))
+                problems.append(
+                    Diagnostic(
+                        pos or brain.pos,
+                        f"brain '{brain.name}': unknown observation group {group!r}",
+                        did_you_mean(group, names.observation_groups),
+                        code="brain-observations",
+                    )
+                )
+        actions = brain.settings.get("actions")
+        if isinstance(actions, str) and actions not in names.action_spaces:
             problems.append(
                 Diagnostic(
-                    attribute.pos,
-                    f"{node.kind}: {port} {attribute.value!r} is not in scenario {scenario}",
-                    hint,
-                    code="scenario-name",
+                    brain.key_pos.get("actions", brain.pos),
+                    f"brain '{brain.name}': unknown action space {actions!r}",
+                    did_you_mean(actions, names.action_spaces),
+                    code="brain-actions",
                 )
             )
     return problems
+
+
+def scenario_checks(doc: TreeDocument) -> list[Diagnostic]:
+    """Every problem of ``doc`` against the scenario it names (none if it names none), in
+    file order; problems of the scenario's own task file are reported at their place there."""
+    if doc.scenario is None:
+        return []
+    if find_task_file(doc.scenario) is None:
+        return [unknown_scenario(doc, scenario_names())]
+    try:
+        names = name_table(doc.scenario)
+    except DiagnosticError as error:
+        return list(error.diagnostics)
+    found = check_scenario_names(doc, names, names.scenario) + check_learning_names(doc, names)
+    return sorted(found, key=lambda d: (d.pos.file, d.pos.line, d.pos.column))
 
 
 def missing_scenario(doc: TreeDocument, valid: list[str]) -> Diagnostic:
