@@ -95,6 +95,12 @@ class ContactGate:
         travel += self.reach
         np.copyto(flags, np.where(gap <= travel, self._on, self._off))
 
+    def keep_on(self) -> None:
+        """Step every copy with contacts from now on (as without the gate)."""
+        if self._flags is not None:
+            self._flags[:] = self._on
+            self._flags = None
+
     def contacts_on(self) -> npt.NDArray[np.bool_]:
         """Which copies step with contacts in the coming decision (all when disabled)."""
         if self._flags is None:
