@@ -1,15 +1,16 @@
 """Evaluation speed of the hand-written BT (trees/exp1_bt.yaml) against the physics floor.
 
-Both sides use the same ``World`` of N copies of fire_rescue_1:
+Both sides use a ``World`` of N copies of fire_rescue_1:
 
-- floor: per decision, the batch's physics substeps (``Batch.step(nstep=substeps)``) and
-  one ray fan for every copy (``World.observe_rays``): what any controller pays at least;
+- floor: per decision, the batch's physics substeps (``Batch.step(nstep=substeps)``) with
+  contacts on for every copy, as a plain ``mujoco.batch`` loop steps them: what a
+  controller pays at least without the contact gate (a tree of normal nodes needs no rays);
 - eval: the evaluation loop's steady state: tick every copy's tree, answer the MoveTo
-  requests (``Navigator``), step the world (physics, movers, rules), restart copies whose
-  episode ended (new tree instance, re-placement).
+  requests (``Navigator``), step the world (contact gate, physics, movers, rules), restart
+  copies whose episode ended (new tree instance, re-placement).
 
 Rounds alternate between the two; the medians of env-decisions per second are printed with
-their ratio (eval / floor). The machine is shared: run it a few times.
+their ratio (eval / floor) and the load average. The machine is shared: run it a few times.
 
 Run: ``python bench/bench_eval.py [--envs N] [--steps S] [--rounds R]``.
 """
@@ -17,6 +18,7 @@ Run: ``python bench/bench_eval.py [--envs N] [--steps S] [--rounds R]``.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 from pathlib import Path
@@ -32,7 +34,6 @@ def floor_round(run: PreparedRun, steps: int) -> float:
     start = time.perf_counter()
     for _ in range(steps):
         world.batch.step(nstep=substeps)
-        world.observe_rays()
     return steps * world.n_envs / (time.perf_counter() - start)
 
 
@@ -54,6 +55,8 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7)
     args = parser.parse_args()
     floor_run = prepare(TREE, args.envs, seed=0)
+    floor_run.world.contact_gate.keep_on()
+    load_before = os.getloadavg()[0]
     eval_run = prepare(TREE, args.envs, seed=0)
     eval_round(eval_run, 20)  # warm-up: first placements, first instances
     floors, evals = [], []
@@ -62,7 +65,9 @@ def main() -> None:
         evals.append(eval_round(eval_run, args.steps))
     floor, evaluated = statistics.median(floors), statistics.median(evals)
     print(f"envs {args.envs}, {args.steps} decisions per round, {args.rounds} rounds (medians)")
-    print(f"physics floor (step + rays): {floor:12,.0f} env-decisions/s")
+    load_after = os.getloadavg()[0]
+    print(f"load average (1 min)       : {load_before:12.2f} before, {load_after:.2f} after")
+    print(f"physics floor, contacts on : {floor:12,.0f} env-decisions/s")
     print(f"eval exp1_bt               : {evaluated:12,.0f} env-decisions/s")
     print(f"ratio eval / floor         : {evaluated / floor:12.1%}")
     spread = (max(evals) - min(evals)) / evaluated

@@ -7,8 +7,9 @@ file:line:col diagnostics on stderr and exits with code 2.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, NoReturn
+from typing import Annotated, Any, NoReturn
 
 import typer
 
@@ -19,6 +20,20 @@ def _invalid(diagnostics: list) -> NoReturn:
     for diagnostic in diagnostics:
         typer.echo(str(diagnostic), err=True)
     raise typer.Exit(EXIT_INVALID)
+
+
+def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], None]:
+    """A progress callback that redraws once per thousandth of ``total`` episodes (episodes
+    end a few at a time, thousands of times per run)."""
+    step = max(1, total // 1000)
+    shown = [0]
+
+    def update(done: int) -> None:
+        if done - shown[0] >= step or done == total:
+            shown[0] = done
+            progress.update(task, completed=done)
+
+    return update
 
 
 def eval_command(
@@ -57,7 +72,7 @@ def eval_command(
     )
     with progress:
         task = progress.add_task("episodes", total=episodes)
-        log = run.loop.run(episodes, lambda done: progress.update(task, completed=done))
+        log = run.loop.run(episodes, _every_permille(episodes, progress, task))
     summary = EvalSummary.of(log, str(tree), run.scenario, copies, seed)
     if as_json:
         typer.echo(summary_json(summary))

@@ -57,10 +57,12 @@ def _names(kind: str) -> Callable[[World], tuple[str, ...]]:
 class _NamedIndex:
     """A port naming a task, item or object of the scenario, as an index into its arrays."""
 
-    __slots__ = ("handle", "names", "port", "text", "index")
+    __slots__ = ("handle", "names", "port", "text", "index", "constant")
 
     def __init__(self, node: TreeNode, port: str) -> None:
         self.handle = node.ports[port]
+        self.constant = isinstance(self.handle, Constant)
+        """A literal name: resolved once (a ``{key}`` port is checked on every tick)."""
         self.names = _names(port)
         self.port = port
         self.text: str | None = None
@@ -78,10 +80,6 @@ class _NamedIndex:
                 )
             self.text, self.index = text, names.index(text)
         return self.index
-
-    @property
-    def constant(self) -> bool:
-        return isinstance(self.handle, Constant)
 
 
 class _ScenarioLeaf:

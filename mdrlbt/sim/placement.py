@@ -53,12 +53,13 @@ def _valid(
 ) -> npt.NDArray[np.bool_]:
     radius = footprints.radius[index]
     valid = walls.clear_of(candidates, radius + region.wall_clearance)
-    for other in placed:
-        gap = np.linalg.norm(candidates - positions[:, None, other], axis=-1)
-        needed = radius + footprints.radius[other]
-        if 0 in (index, other):
-            needed = max(needed, region.min_agent_distance)
-        valid &= gap > needed
+    if placed:
+        others = np.array(placed)
+        gap = np.linalg.norm(candidates[:, :, None, :] - positions[:, None, others], axis=-1)
+        needed = radius + footprints.radius[others]
+        with_agent = (others == 0) | (index == 0)
+        needed[with_agent] = np.maximum(needed[with_agent], region.min_agent_distance)
+        valid &= (gap > needed).all(axis=-1)
     return valid
 
 
