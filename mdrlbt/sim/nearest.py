@@ -1,13 +1,17 @@
 """``SetNearest``: choose the nearest listed object worth visiting, by path around the walls.
 
 The MDRL-BT paper's hand-written baseline visits its objects in a fixed order; a designer
-writing a plain BT would rather go to the nearest one next. ``SetNearest`` writes the name
-of the nearest of its ``objects`` that is visible (present, not used up), reachable, and
-whose visit makes progress now (``task_rules.worth_visiting``: a task open by its stage
-and doable with the items held, or an item some pending task still needs) and that is
-not within reach already into ``output_key``, for a ``MoveTo: {object: "{key}"}`` after
-it. RUNNING when the only objects worth visiting are within reach (the coming step uses
-them, and may open the next stage); FAILURE when none is worth visiting or reachable.
+writing a plain BT would rather go to the nearest one next. ``SetNearest`` writes into
+``output_key`` the name of the nearest of its ``objects`` (for a ``MoveTo: {object:
+"{key}"}`` after it) among those that are
+
+- visible (present, not used up) and reachable,
+- worth visiting now (``task_rules.worth_visiting``: a task open by its stage and doable
+  with the items held, or an item some pending task still needs),
+- not within reach already (the coming step uses those).
+
+It returns RUNNING when the only objects worth visiting are within reach (the coming step
+uses them, and may open the next stage), FAILURE when none is worth visiting or reachable.
 Distances are shortest paths on the navigation grid (``navigation.NavGrid``), the table
 ``MoveTo`` steers by, so a victim behind a wall counts as far. Ties go to the first listed.
 
@@ -59,6 +63,9 @@ def object_indices(text: str, world: World, label: str) -> npt.NDArray[np.intp]:
 
 
 class SetNearest(ActionNode):
+    """See the module docstring; ports ``objects`` (names separated by commas) and
+    ``output_key``."""
+
     __slots__ = ("objects", "output", "text", "indices", "world", "copy")
 
     def setup(self) -> None:

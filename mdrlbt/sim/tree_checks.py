@@ -4,8 +4,8 @@ The compiler knows node types and ports, not scenarios. These checks read the sc
 task.yaml (``scenario_catalog``) and report, each at its place in the tree file with the
 valid choices: an unknown scenario; a scenario node's task, item or object (and each name
 of ``SetNearest``'s list) that the scenario does not have; a ``Learn`` node's goal and
-target; a brain's observation groups and action space. ``scenario_checks`` runs them all;
-``mdrlbt validate``, ``eval`` and ``train`` share them.
+target; a brain's observation groups and action space. ``scenario_checks`` runs them all
+(``mdrlbt validate`` and ``eval``); ``check_scenario_names`` also serves training.
 """
 
 from __future__ import annotations
