@@ -28,14 +28,16 @@ LEARN = NodeType(
             "goal",
             str,
             default="",
-            description='reach | task | complete | "": reach an object, finish a task by '
-            "name, finish every task of the episode, or none (run until halted).",
+            description='reach | task | hold | complete | "": reach an object, finish a task '
+            "by name, pick up and hold an item, finish every task of the episode, or none "
+            "(run until halted).",
         ),
         PortSpec(
             "target",
             str,
             default="",
-            description="Object of 'reach' (e.g. 'victim') or task of 'task'; unused otherwise.",
+            description="Object of 'reach' (e.g. 'victim'), task of 'task' or item of 'hold' "
+            "(e.g. 'extinguisher'); unused otherwise.",
         ),
         PortSpec("max_steps", int, default=0, description="Step limit; 0: none."),
         PortSpec("success_reward", float, default=1.0, description="Reward on success."),

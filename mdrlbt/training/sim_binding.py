@@ -4,8 +4,8 @@
   ``mdrlbt.evaluate``'s loop uses of a world, so trained trees are evaluated through it.
 - A copy's tree gets the scenario's ``TreeContext`` (scenario nodes, ``MoveTo`` with its
   ``Navigator``) whose ``learning`` is the copy's link to the brains.
-- Goals: ``reach`` an object (the task that reaches it), ``task`` by name, or ``complete``
-  (every required task of the episode: the flat baseline's goal).
+- Goals: ``reach`` an object (the task that reaches it), ``task`` by name, ``hold`` an item
+  (pick it up), or ``complete`` (every required task of the episode: the flat baseline's goal).
 - Observers gather rows of ``World.observe(groups)``, computed once per world change for all
   copies (one ray cast for every copy), not once per request.
 """
@@ -30,7 +30,7 @@ ACTION_SPACES = {
         high=np.array([1.0, 1.0], dtype=np.float32),
     ),
 }
-GOAL_PREDICATES = ("reach", "task", "complete")
+GOAL_PREDICATES = ("reach", "task", "hold", "complete")
 """Goals a ``Learn`` node may have; an empty goal never holds (the node runs until halted)."""
 
 
@@ -140,6 +140,28 @@ class ReachGoal:
         return not self.view.task_required_at(self.task)
 
 
+class HoldGoal:
+    """Done when the copy holds the item; impossible when the item is not there to pick up
+    (absent from this episode, or gone) and not held. Starting aims the copy's ``target``
+    observation at the item."""
+
+    __slots__ = ("view", "item", "obj", "version")
+
+    def __init__(self, view: CopyView, item: int, obj: int, version: list[int]) -> None:
+        self.view, self.item, self.obj, self.version = view, item, obj, version
+
+    def start(self) -> None:
+        self.view.set_target_at(self.obj)
+        self.version[0] += 1
+
+    def reached(self) -> bool:
+        return self.view.holding_at(self.item)
+
+    def impossible(self) -> bool:
+        view = self.view
+        return not view.visible_at(self.obj) and not view.holding_at(self.item)
+
+
 class CompleteGoal:
     """Done when every task the episode requires is done (the whole scenario)."""
 
@@ -177,6 +199,7 @@ class GoalFactory:
         config = sim.world.config
         self.task_names = list(sim.world.rules.task_names)
         self.reach = {spec.reach: name for name, spec in config.tasks.items()}
+        self.item_names = list(sim.world.rules.item_names)
 
     def __call__(self, predicate: str, target: str, copy: int) -> Goal:
         world = self.sim.world
@@ -190,6 +213,13 @@ class GoalFactory:
                 valid = ", ".join(sorted(self.reach))
                 raise ValueError(f"goal 'reach': no task reaches {target!r} (valid: {valid})")
             obj = world.object_index(target)
+        elif predicate == "hold":
+            if target not in self.item_names:
+                valid = ", ".join(self.item_names) or "none in this scenario"
+                raise ValueError(f"goal 'hold': {target!r} is not an item (valid: {valid})")
+            view = world.view(copy)
+            obj = world.object_index(target)
+            return HoldGoal(view, world.item_index(target), obj, self.sim.version)
         elif predicate == "task":
             if target not in self.task_names:
                 valid = ", ".join(self.task_names)
