@@ -1,11 +1,7 @@
 # Experiment 2 of the MDRL-BT paper, model BT_ppo (Table 1, Figure 6b): a Sequence of learning
 # action nodes sharing one PPO navigator: get the extinguisher, save the victim, put out the
-# fire, catch the criminal.
-#
-# Getting the extinguisher: a Learn node has no "hold an item" goal, so the Fetch subtree
-# aims the `target` observation at the item and lets the navigator drive a goal-less Learn
-# node until the reactive Holding guard sees the item held (it then halts the node: a
-# truncated option, no success reward).
+# fire, catch the criminal. Getting the extinguisher is a Learn node with the goal `hold`: it
+# succeeds (with its success reward) once the item is held, and fails if it is absent.
 mdrlbt: 1
 name: exp2-bt-ppo
 scenario: fire_rescue_2
@@ -26,7 +22,8 @@ brains:
 root:
   Sequence:
     children:
-      - SubTree: {ID: Fetch, item: extinguisher}
+      - Learn: {name: fetch, brain: navigator, goal: hold, target: extinguisher, max_steps: 300,
+                step_penalty: -0.001, wall_penalty: -0.05, violation_penalty: -0.1}
       - Learn: {name: save_victim, brain: navigator, goal: reach, target: victim,
                 success_reward: 1.0, step_penalty: -0.001, wall_penalty: -0.05,
                 violation_penalty: -0.1}
@@ -36,18 +33,3 @@ root:
       - Learn: {name: catch_criminal, brain: navigator, goal: reach, target: criminal,
                 success_reward: 1.0, step_penalty: -0.001, wall_penalty: -0.05,
                 violation_penalty: -0.1}
-subtrees:
-  Fetch:                          # pick up {item} unless it is held already
-    Fallback:
-      children:
-        - Holding: {item: "{item}"}
-        - Sequence:
-            children:
-              - ObjectVisible: {object: "{item}"}
-              - SetTarget: {object: "{item}"}
-              - ReactiveFallback:
-                  children:
-                    - Holding: {item: "{item}"}
-                    - Learn: {name: fetch, brain: navigator, max_steps: 300,
-                              step_penalty: -0.001, wall_penalty: -0.05,
-                              violation_penalty: -0.1}

@@ -4,17 +4,16 @@
 # door at the end.
 #
 #   PPO action nodes (12): save_victim1..3; for each fire, per fitting extinguisher, fetch it
-#     (the Fetch subtree's node) and put the fire out (4 + 4); catch_criminal.
+#     (goal `hold`) and put the fire out (4 + 4); catch_criminal.
 #   SAC options (3): `stage0` orders the victims and fires (step mode, 5 children);
 #     `fire1_tools` / `fire2_tools` choose which fitting extinguisher to use (fire1: an
 #     order chosen at the start, small network; fire2: step by step, larger network).
 #   Normal nodes: ForceSuccess over each victim (an absent victim is skipped, not a failure
 #     of the stage), a TaskRequired guard per fire (no fire, or no fitting extinguisher
-#     present), the Fetch subtree's Holding / ObjectVisible / SetTarget guards, and MoveTo
-#     the door at the end. Figure 7 counts 9 normal nodes; the guards here are spelled out.
+#     present), and MoveTo the door at the end.
 #
-# Fetching: a Learn node has no "hold an item" goal, so Fetch aims the `target` observation
-# at the item and a goal-less Learn node drives until the reactive Holding guard sees it held.
+# Fetching is a Learn node with the goal `hold`: it succeeds once the extinguisher is held
+# (at once if it is held already) and fails if it is absent.
 mdrlbt: 1
 name: exp3-mixed
 scenario: fire_rescue_3
@@ -103,13 +102,19 @@ root:
                       children:
                         - Sequence:
                             children:
-                              - SubTree: {ID: Fetch, item: extinguisher1}
+                              - Learn: {name: fetch_1_for_fire1, brain: navigator,
+                                        goal: hold, target: extinguisher1, max_steps: 400,
+                                        step_penalty: -0.0005, wall_penalty: -0.05,
+                                        violation_penalty: -0.1}
                               - Learn: {name: put_out_fire1_with_1, brain: navigator,
                                         goal: reach, target: fire1, step_penalty: -0.0005,
                                         wall_penalty: -0.05, violation_penalty: -0.1}
                         - Sequence:
                             children:
-                              - SubTree: {ID: Fetch, item: extinguisher3}
+                              - Learn: {name: fetch_3_for_fire1, brain: navigator,
+                                        goal: hold, target: extinguisher3, max_steps: 400,
+                                        step_penalty: -0.0005, wall_penalty: -0.05,
+                                        violation_penalty: -0.1}
                               - Learn: {name: put_out_fire1_with_3, brain: navigator,
                                         goal: reach, target: fire1, step_penalty: -0.0005,
                                         wall_penalty: -0.05, violation_penalty: -0.1}
@@ -126,31 +131,22 @@ root:
                       children:
                         - Sequence:
                             children:
-                              - SubTree: {ID: Fetch, item: extinguisher2}
+                              - Learn: {name: fetch_2_for_fire2, brain: navigator,
+                                        goal: hold, target: extinguisher2, max_steps: 400,
+                                        step_penalty: -0.0005, wall_penalty: -0.05,
+                                        violation_penalty: -0.1}
                               - Learn: {name: put_out_fire2_with_2, brain: navigator,
                                         goal: reach, target: fire2, step_penalty: -0.0005,
                                         wall_penalty: -0.05, violation_penalty: -0.1}
                         - Sequence:
                             children:
-                              - SubTree: {ID: Fetch, item: extinguisher3}
+                              - Learn: {name: fetch_3_for_fire2, brain: navigator,
+                                        goal: hold, target: extinguisher3, max_steps: 400,
+                                        step_penalty: -0.0005, wall_penalty: -0.05,
+                                        violation_penalty: -0.1}
                               - Learn: {name: put_out_fire2_with_3, brain: navigator,
                                         goal: reach, target: fire2, step_penalty: -0.0005,
                                         wall_penalty: -0.05, violation_penalty: -0.1}
       - Learn: {name: catch_criminal, brain: navigator, goal: reach, target: criminal,
                 step_penalty: -0.0005, wall_penalty: -0.05, violation_penalty: -0.1}
       - MoveTo: {object: door}
-subtrees:
-  Fetch:                          # pick up {item} unless it is held already
-    Fallback:
-      children:
-        - Holding: {item: "{item}"}
-        - Sequence:
-            children:
-              - ObjectVisible: {object: "{item}"}
-              - SetTarget: {object: "{item}"}
-              - ReactiveFallback:
-                  children:
-                    - Holding: {item: "{item}"}
-                    - Learn: {name: fetch, brain: navigator, max_steps: 400,
-                              step_penalty: -0.0005, wall_penalty: -0.05,
-                              violation_penalty: -0.1}
