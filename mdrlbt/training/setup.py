@@ -27,6 +27,8 @@ from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runt
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.training.sim_binding import ACTION_SPACES, GoalFactory, ObserverCache, SimWorld
 
+TARGETED_GOALS = ("reach", "task", "hold")
+"""Goals whose problems are in their ``target`` (the predicate itself is fine)."""
 LEARNING_CLASSES: dict[str, type] = {
     "Learn": Learn,
     "LearningSequence": LearningSequence,
@@ -151,11 +153,20 @@ def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:
         try:
             goals(predicate, target, 0)
         except ValueError as error:
-            where = node.attrs.get("target" if predicate in ("reach", "task") else "goal")
+            where = node.attrs.get("target" if predicate in TARGETED_GOALS else "goal")
             pos = where.pos if where is not None else node.pos
             problems.append(Diagnostic(pos, f"Learn: {error}", "", "learning.goal"))
     if problems:
         raise DiagnosticError(sorted(problems, key=lambda d: (d.pos.line, d.pos.column)))
+
+
+NAVIGATING_KINDS = frozenset({"MoveTo", "SetNearest"})
+"""Scenario nodes that find paths on the navigation grid."""
+
+
+def needs_navigator(blueprint: Blueprint) -> bool:
+    """Whether any node of the compiled tree (subtrees expanded) finds paths."""
+    return any(plan.kind in NAVIGATING_KINDS for plan in blueprint.nodes)
 
 
 def start_session(prepared: Prepared, seed: int) -> Session:
@@ -172,11 +183,12 @@ def start_session(prepared: Prepared, seed: int) -> Session:
     continuous = any(s.kind is BrainKind.ACTION and not s.space.discrete for s in prepared.specs)
     if continuous:
         action_out = np.zeros((sim.n_envs, 2), dtype=np.float32)
-        answerers: list[Navigator] = []
     else:
         action_out = np.zeros(sim.n_envs, dtype=np.int64)
-        answerers = [Navigator(world, action_out)]
-    navigator = answerers[0] if answerers else None
+    # The navigation grid takes over a second to build: only trees that navigate pay for it.
+    navigating = not continuous and needs_navigator(blueprint)
+    navigator = Navigator(world, action_out) if navigating else None
+    answerers = [navigator] if navigator is not None else []
 
     def make_tree(copy: int):  # noqa: ANN202
         context = TreeContext(world, copy, navigator, runtime.copy(copy))
