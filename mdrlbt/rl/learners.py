@@ -6,6 +6,7 @@ from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.ppo import PPO
 from mdrlbt.rl.sac import SAC
 from mdrlbt.rl.sac_discrete import DiscreteSAC
+from mdrlbt.rl.threads import limit_blas_threads
 from mdrlbt.rl.transitions import ActionSpace
 
 Algorithm = PPO | SAC | DiscreteSAC
@@ -17,7 +18,9 @@ def make_learner(
     """PPO, or SAC (continuous) / DiscreteSAC (discrete) for ``algorithm: sac``.
 
     ``max_batch`` bounds how many transitions one ``record`` call may bring (PPO's slack).
+    Building a learner limits BLAS to one thread for the whole process (see ``threads``).
     """
+    limit_blas_threads()
     seed = 0 if settings.seed is None else settings.seed
     if settings.algorithm == "ppo":
         return PPO(settings, obs_size, space, seed=seed, max_batch=max_batch)

@@ -23,6 +23,7 @@ from torch import nn
 from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages
 from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
+from mdrlbt.rl.flat_gradients import FlatGradients
 from mdrlbt.rl.networks import ActorCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
 from mdrlbt.rl.reward_signals import make_reward_signals
@@ -75,6 +76,7 @@ class PPO:
             eps=1e-5,
             fused=True,
         )
+        self.gradients = FlatGradients(list(self.network.parameters()))
         self.policy = self.network.numpy_policy()
         self.log_std = self.network.log_std.detach().numpy()
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
@@ -177,7 +179,9 @@ class PPO:
         next_obs = torch.from_numpy(self.normalizer.normalize(buf.next_obs[:size]))
         actions = torch.from_numpy(buf.actions[:size])
         old_log_probs = torch.from_numpy(buf.log_probs[:size])
-        masks = None if buf.masks is None else torch.from_numpy(buf.masks[:size])
+        # An all-allowed mask changes no logit; skipping it saves two ops per minibatch.
+        all_allowed = buf.masks is None or bool(buf.masks[:size].all())
+        masks = None if all_allowed else torch.from_numpy(buf.masks[:size])
         advantages, returns, old_values = self._targets(obs, next_obs, actions)
         # A NaN/inf target would make the value loss non-finite in some minibatch; stop before
         # the first minibatch so that no parameter moves.
@@ -188,39 +192,43 @@ class PPO:
         )
         for group in self.optimizer.param_groups:
             group["lr"] = lr
-        parameters = [p for group in self.optimizer.param_groups for p in group["params"]]
         if hp.normalize_advantage and size > 1:
             # Over the whole buffer, as ML-Agents does (SB3 normalizes each minibatch).
             advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
         history: list[torch.Tensor] = []
         signal_losses: list[float] = []
+        columns = [obs, actions, old_log_probs, advantages, returns, old_values, next_obs]
         for _ in range(hp.num_epoch):
             order = torch.randperm(size, generator=self.generator)
+            # One gather per column per epoch; each minibatch is then a slice (a view).
+            shuffled = [column[order] for column in columns]
+            shuffled_masks = None if masks is None else masks[order]
             for start in range(0, size, hp.batch_size):
-                index = order[start : start + hp.batch_size]
+                part = slice(start, start + hp.batch_size)
+                mb_obs, mb_actions, mb_log_probs, mb_adv, mb_ret, mb_values, mb_next = (
+                    column[part] for column in shuffled
+                )
                 losses = self._losses(
-                    obs[index],
-                    actions[index],
-                    None if masks is None else masks[index],
-                    old_log_probs[index],
-                    advantages[index],
-                    returns[index],
-                    old_values[index],
+                    mb_obs,
+                    mb_actions,
+                    None if shuffled_masks is None else shuffled_masks[part],
+                    mb_log_probs,
+                    mb_adv,
+                    mb_ret,
+                    mb_values,
                     epsilon,
                 )
                 policy_loss, value_loss, entropy = losses
                 loss = policy_loss + 0.5 * value_loss - beta * entropy
                 if not np.isfinite(loss.item()):
                     self._raise_diverged(losses)
-                self.optimizer.zero_grad(set_to_none=True)
+                self.gradients.zero()
                 loss.backward()
-                nn.utils.clip_grad_norm_(parameters, hp.max_grad_norm)
+                self.gradients.clip_norm(hp.max_grad_norm)
                 self.optimizer.step()
                 history.append(torch.stack(losses).detach())
                 if self.signals:
-                    signal_losses.append(
-                        self._update_signals(obs[index], actions[index], next_obs[index])
-                    )
+                    signal_losses.append(self._update_signals(mb_obs, mb_actions, mb_next))
         self.normalizer.update(buf.obs[:size])
         buf.clear()
         policy_mean, value_mean, entropy_mean = torch.stack(history).mean(0).tolist()
