@@ -19,9 +19,10 @@ SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 ACTION_SPACES = ("move4", "thrust_turn")
 """What ``World.set_actions`` takes: four discrete moves (forward, backward, turn left, turn
 right), or continuous [thrust, turn] in [-1, 1]."""
-GOAL_PREDICATES = ("reach", "task", "complete")
+GOAL_PREDICATES = ("reach", "task", "hold", "complete")
 """Goals of a ``Learn`` node: reach an object (the task that reaches it), finish a task by
-name, or complete every task the episode requires; an empty goal never holds."""
+name, hold an item, or complete every task the episode requires; an empty goal never holds
+(the learning layer's ``training.sim_binding`` implements them)."""
 
 NAME_SEPARATOR = ","
 """Between the names of a list port (``SetNearest``'s ``objects``)."""

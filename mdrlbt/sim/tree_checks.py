@@ -109,6 +109,14 @@ def check_scenario_names(doc: TreeDocument, names: Names, scenario: str) -> list
     return problems
 
 
+_GOAL_TARGETS = {
+    "reach": lambda names: (names.reach_targets, "an object a task reaches"),
+    "task": lambda names: (names.task_names, "a task"),
+    "hold": lambda names: (names.item_names, "an item"),
+}
+"""What each goal predicate that takes a target may name, and how a message says it."""
+
+
 def _goal_problem(node: NodeDoc, names: NameTable) -> Diagnostic | None:
     goal, target = node.attrs.get("goal"), node.attrs.get("target")
     predicate = goal.value if goal is not None else ""
@@ -124,10 +132,9 @@ def _goal_problem(node: NodeDoc, names: NameTable) -> Diagnostic | None:
     aim = target.value if target is not None else ""
     if _is_reference(aim):
         return None
-    choices = names.reach_targets if predicate == "reach" else names.task_names
+    choices, what = _GOAL_TARGETS[predicate](names)
     if aim in choices:
         return None
-    what = "an object a task reaches" if predicate == "reach" else "a task"
     return Diagnostic(
         target.pos if target is not None else node.pos,
         f"Learn: goal {predicate!r} needs {what} of scenario {names.scenario} as its target, "

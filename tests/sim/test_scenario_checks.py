@@ -79,10 +79,18 @@ CASES = [
         id="task-target",
     ),
     pytest.param(
+        "  Learn: {brain: nav, goal: hold, target: fire1}\n",
+        [
+            "4:35: error: Learn: goal 'hold' needs an item of scenario fire_rescue_3 as its "
+            "target, got 'fire1' (valid: extinguisher1, extinguisher2, extinguisher3)"
+        ],
+        id="hold-target",
+    ),
+    pytest.param(
         "  Learn: {brain: nav, goal: rech, target: door}\n",
         [
             "4:23: error: Learn: unknown goal 'rech' "
-            "(did you mean 'reach'? valid: complete, reach, task)"
+            "(did you mean 'reach'? valid: complete, hold, reach, task)"
         ],
         id="goal",
     ),
