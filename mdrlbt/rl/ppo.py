@@ -20,6 +20,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from mdrlbt.rl.adam_step import fused_adam_step
 from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages
 from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
@@ -225,7 +226,7 @@ class PPO:
                 self.gradients.zero()
                 loss.backward()
                 self.gradients.clip_norm(hp.max_grad_norm)
-                self.optimizer.step()
+                fused_adam_step(self.optimizer)
                 history.append(torch.stack(losses).detach())
                 if self.signals:
                     signal_losses.append(self._update_signals(mb_obs, mb_actions, mb_next))
