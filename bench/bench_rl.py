@@ -158,7 +158,7 @@ def bench_discrete_sac(seeds: int, scale: float) -> None:
 
 
 def bench_curiosity(seeds: int, scale: float) -> None:
-    steps, size, limit = int(40_000 * max(scale, 1.0)), 10, 27
+    steps, size, limit = int(40_000 * max(scale, 1.0)), 14, 32
     rows = []
     for signal in (None, "curiosity", "rnd"):
         runs = []

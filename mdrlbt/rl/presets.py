@@ -73,7 +73,11 @@ def cartpole_discrete_sac(max_steps: int = 10_000, seed: int = 0) -> BrainSettin
 
 
 def gridworld_ppo(signal: str | None, max_steps: int = 40_000, seed: int = 0) -> BrainSettings:
-    """PPO for ``SparseGridWorld(16, size=10, max_steps=27)``, with ``curiosity``/``rnd``/None."""
+    """PPO for ``SparseGridWorld(16, size=14, max_steps=32)``, with ``curiosity``/``rnd``/None.
+
+    At 40k steps PPO alone never reached the goal on seeds 0-2; with ICM or RND every seed
+    solved it greedily (on 10x10 in 27 moves PPO alone had solved one seed of three).
+    """
     signals: dict[str, object] = {"extrinsic": {"gamma": 0.99}}
     if signal is not None:
         signals[signal] = {"strength": 0.1, "learning_rate": 1.0e-3}

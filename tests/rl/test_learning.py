@@ -36,7 +36,7 @@ def test_discrete_sac_learns_cartpole_in_10k_steps() -> None:
 
 
 def _gridworld_success(signal: str | None) -> tuple[float, float]:
-    size, limit, steps = 10, 27, 40_000
+    size, limit, steps = 14, 32, 40_000
     envs = SparseGridWorld(16, size, limit)
     learner = make_learner(
         presets.gridworld_ppo(signal, steps),
