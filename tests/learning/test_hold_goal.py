@@ -12,7 +12,6 @@ from typer.testing import CliRunner
 
 from mdrlbt import cli
 from mdrlbt.dsl.diagnostics import DiagnosticError
-from mdrlbt.sim.scenario_catalog import GOAL_PREDICATES as VALIDATED_GOALS
 from mdrlbt.sim.world import World
 from mdrlbt.training.setup import prepare
 from mdrlbt.training.sim_binding import GoalFactory, HoldGoal, SimWorld
@@ -91,12 +90,6 @@ def test_hold_of_something_that_is_no_item_is_a_diagnostic_at_the_target(
         prepare(path, n_envs=1, seed=0)
 
 
-@pytest.mark.xfail(
-    "hold" not in VALIDATED_GOALS,
-    reason="mdrlbt validate learns the goal 'hold' from mdrlbt.sim (scenario_catalog and "
-    "tree_checks)",
-    strict=True,
-)
 @pytest.mark.parametrize("name", ["exp2_bt_ppo.yaml", "exp3_mixed.yaml"])
 def test_trees_fetching_with_hold_validate(name: str) -> None:
     result = CliRunner().invoke(cli.app, ["validate", str(TREES / name)])
