@@ -15,7 +15,8 @@ import torch
 
 
 def _fast_path_applies(optimizer: torch.optim.Optimizer) -> bool:
-    if type(optimizer) is not torch.optim.Adam:
+    # ``_fused_adam_`` is private: a torch without it takes the public path.
+    if type(optimizer) is not torch.optim.Adam or not hasattr(torch, "_fused_adam_"):
         return False
     for group in optimizer.param_groups:
         if not group["fused"] or group["amsgrad"] or group["maximize"]:
