@@ -15,9 +15,9 @@ import re
 
 from mdrlbt.bt.blackboard import UNSET
 from mdrlbt.bt.errors import TickError
+from mdrlbt.bt.in_order import child_returned_idle
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.ports import EntryInput, PortHandle
-from mdrlbt.bt.sequences import child_returned_idle
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 

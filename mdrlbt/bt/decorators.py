@@ -15,9 +15,9 @@ Precondition would tick its child without checking the condition).
 
 from __future__ import annotations
 
+from mdrlbt.bt.in_order import child_returned_idle
 from mdrlbt.bt.node import DecoratorNode
 from mdrlbt.bt.script_ports import bind_script
-from mdrlbt.bt.sequences import child_returned_idle
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 

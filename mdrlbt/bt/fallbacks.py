@@ -6,60 +6,16 @@ Sequence, AsyncSequence and ReactiveSequence, with SUCCESS and FAILURE swapped (
 
 from __future__ import annotations
 
-from mdrlbt.bt.node import ControlNode
-from mdrlbt.bt.sequences import child_returned_idle
-from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.bt.in_order import InOrderControl, ReactiveControl
+from mdrlbt.bt.status import FAILURE, SUCCESS
 
 
-class Fallback(ControlNode):
+class Fallback(InOrderControl):
     """Ticks children in order until one succeeds; resumes at the RUNNING child."""
 
-    __slots__ = ("_index", "_skipped")
-    asynchronous = False
-
-    def setup(self) -> None:
-        self._index = 0
-        self._skipped = 0
-
-    def execute_tick(self) -> Status:
-        children = self.children
-        count = len(children)
-        if self.status is IDLE:
-            self._skipped = 0
-        self.status = RUNNING
-        while self._index < count:
-            child = children[self._index]
-            previous = child.status
-            status = child.execute_tick()
-            if status is RUNNING:
-                return RUNNING
-            if status is SUCCESS:
-                self.halt_children(0)
-                self._index = 0
-                self.status = SUCCESS
-                return SUCCESS
-            self._index += 1
-            if status is FAILURE:
-                if self.asynchronous and previous is IDLE and self._index < count:
-                    self.tree.emit_wake_up()
-                    return RUNNING
-            elif status is SKIPPED:
-                self._skipped += 1
-            else:
-                raise child_returned_idle(self)
-        all_skipped = self._skipped == count
-        self.halt_children(0)
-        self._index = 0
-        self._skipped = 0
-        if all_skipped:
-            return SKIPPED
-        self.status = FAILURE
-        return FAILURE
-
-    def halt(self) -> None:
-        self._index = 0
-        self._skipped = 0
-        ControlNode.halt(self)
+    __slots__ = ()
+    stops_on = SUCCESS
+    passes_on = FAILURE
 
 
 class AsyncFallback(Fallback):
@@ -69,37 +25,10 @@ class AsyncFallback(Fallback):
     asynchronous = True
 
 
-class ReactiveFallback(ControlNode):
+class ReactiveFallback(ReactiveControl):
     """Restarts from the first child on every tick; a RUNNING child halts all the others,
     and a success of any child resets them all."""
 
     __slots__ = ()
-
-    def execute_tick(self) -> Status:
-        self.status = RUNNING
-        all_skipped = True
-        children = self.children
-        for index, child in enumerate(children):
-            status = child.execute_tick()
-            if status is RUNNING:
-                for other in children:
-                    if other is not child:
-                        if other.status is RUNNING:
-                            other.halt()
-                        other.status = IDLE
-                return RUNNING
-            if status is SUCCESS:
-                self.halt_children(0)
-                self.status = SUCCESS
-                return SUCCESS
-            if status is SKIPPED:
-                self.halt_child(index)
-            elif status is FAILURE:
-                all_skipped = False
-            else:
-                raise child_returned_idle(self)
-        self.halt_children(0)
-        if all_skipped:
-            return SKIPPED
-        self.status = FAILURE
-        return FAILURE
+    stops_on = SUCCESS
+    passes_on = FAILURE

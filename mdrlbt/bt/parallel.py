@@ -15,8 +15,8 @@ failed (negative: ``children + 1 + max_failures``), else succeeds.
 from __future__ import annotations
 
 from mdrlbt.bt.errors import TickError
+from mdrlbt.bt.in_order import child_returned_idle
 from mdrlbt.bt.node import ControlNode
-from mdrlbt.bt.sequences import child_returned_idle
 from mdrlbt.bt.status import FAILURE, RUNNING, SKIPPED, SUCCESS, Status
 
 
