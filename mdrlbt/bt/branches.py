@@ -15,7 +15,7 @@ import re
 
 from mdrlbt.bt.blackboard import UNSET
 from mdrlbt.bt.errors import TickError
-from mdrlbt.bt.in_order import child_returned_idle
+from mdrlbt.bt.in_order import InOrderControl, child_returned_idle
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.ports import EntryInput, PortHandle
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
@@ -196,18 +196,19 @@ class Switch(ControlNode):
         ControlNode.halt(self)
 
 
-class TryCatch(ControlNode):
+class TryCatch(InOrderControl):
     """Ticks all children but the last as a Sequence (the try block). If one fails, the try
     block is reset and the last child (the catch block) runs to completion; TryCatch then
     returns FAILURE. With ``catch_on_halt``, halting it during the try block ticks the catch
     block once (halting it if it is still RUNNING)."""
 
-    __slots__ = ("_catch_on_halt", "_index", "_skipped", "_in_catch")
+    __slots__ = ("_catch_on_halt", "_in_catch")
+    stops_on = FAILURE  # of the try block, which ends in ``finish_pass`` as a Sequence does
+    passes_on = SUCCESS
 
     def setup(self) -> None:
+        InOrderControl.setup(self)
         self._catch_on_halt = self.ports["catch_on_halt"]
-        self._index = 0
-        self._skipped = 0
         self._in_catch = False
 
     def execute_tick(self) -> Status:
@@ -235,14 +236,7 @@ class TryCatch(ControlNode):
                 else:
                     raise child_returned_idle(self)
             else:
-                all_skipped = self._skipped == tries
-                self.halt_children(0)
-                self._index = 0
-                self._skipped = 0
-                if all_skipped:
-                    return SKIPPED
-                self.status = SUCCESS
-                return SUCCESS
+                return self.finish_pass(tries, SUCCESS)
         caught = children[-1].execute_tick()
         if caught is RUNNING:
             return RUNNING
@@ -259,7 +253,5 @@ class TryCatch(ControlNode):
                 self.halt_child(index)
             if children[-1].execute_tick() is RUNNING:
                 self.halt_child(len(children) - 1)
-        self._index = 0
-        self._skipped = 0
         self._in_catch = False
-        ControlNode.halt(self)
+        InOrderControl.halt(self)
