@@ -15,6 +15,8 @@ Precondition would tick its child without checking the condition).
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from mdrlbt.bt.in_order import child_returned_idle
 from mdrlbt.bt.node import DecoratorNode
 from mdrlbt.bt.script_ports import bind_script
@@ -74,82 +76,46 @@ class KeepRunningUntilFailure(DecoratorNode):
         return RUNNING
 
 
-class RetryUntilSuccessful(DecoratorNode):
-    """Ticks the child again after each FAILURE, up to ``num_attempts`` (-1: forever)."""
+class CountedLoop(DecoratorNode):
+    """Ticks the child again each time it returns ``repeats_on``, up to the count in port
+    ``limit_port`` (-1: forever), then returns ``repeats_on``; the other completion ends the
+    loop with it. BT.CPP's RetryNode reads ``num_attempts`` again after each FAILURE (a child
+    may have changed it); its RepeatNode reads ``num_cycles`` once per tick."""
 
-    __slots__ = ("_attempts_port", "_tries")
-
-    def setup(self) -> None:
-        self._attempts_port = self.ports["num_attempts"]
-        self._tries = 0
-
-    def execute_tick(self) -> Status:
-        attempts = self._attempts_port.get()
-        again = self._tries < attempts or attempts == -1
-        self.status = RUNNING
-        child = self.child
-        while again:
-            previous = child.status
-            status = child.execute_tick()
-            if status is SUCCESS:
-                self._tries = 0
-                self.reset_child()
-                self.status = SUCCESS
-                return SUCCESS
-            if status is FAILURE:
-                self._tries += 1
-                attempts = self._attempts_port.get()
-                again = self._tries < attempts or attempts == -1
-                self.reset_child()
-                if previous is IDLE and again:
-                    self.tree.emit_wake_up()
-                    return RUNNING
-            elif status is RUNNING:
-                return RUNNING
-            elif status is SKIPPED:
-                self.reset_child()
-                return SKIPPED
-            else:
-                raise child_returned_idle(self)  # type: ignore[arg-type]
-        self._tries = 0
-        self.status = FAILURE
-        return FAILURE
-
-    def halt(self) -> None:
-        self._tries = 0
-        DecoratorNode.halt(self)
-
-
-class Repeat(DecoratorNode):
-    """Ticks the child again after each SUCCESS, ``num_cycles`` times (-1: forever); a
-    FAILURE of the child ends it with FAILURE."""
-
-    __slots__ = ("_cycles_port", "_count")
+    __slots__ = ("_limit_port", "_count")
+    limit_port: ClassVar[str]
+    repeats_on: ClassVar[Status]
+    ends_on: ClassVar[Status]
+    rereads_limit: ClassVar[bool]
 
     def setup(self) -> None:
-        self._cycles_port = self.ports["num_cycles"]
+        self._limit_port = self.ports[self.limit_port]
         self._count = 0
 
     def execute_tick(self) -> Status:
-        cycles = self._cycles_port.get()
-        again = self._count < cycles or cycles == -1
+        limit = self._limit_port.get()
+        again = self._count < limit or limit == -1
         self.status = RUNNING
         child = self.child
+        repeats_on = self.repeats_on
+        ends_on = self.ends_on
         while again:
             previous = child.status
             status = child.execute_tick()
-            if status is SUCCESS:
+            if status is repeats_on:
                 self._count += 1
-                again = self._count < cycles or cycles == -1
+                if self.rereads_limit:
+                    limit = self._limit_port.get()
+                again = self._count < limit or limit == -1
                 self.reset_child()
                 if previous is IDLE and again:
                     self.tree.emit_wake_up()
                     return RUNNING
-            elif status is FAILURE:
+            elif status is ends_on:
                 self._count = 0
                 self.reset_child()
-                self.status = FAILURE
-                return FAILURE
+                self.status = ends_on
+                return ends_on
             elif status is RUNNING:
                 return RUNNING
             elif status is SKIPPED:
@@ -158,12 +124,33 @@ class Repeat(DecoratorNode):
             else:
                 raise child_returned_idle(self)  # type: ignore[arg-type]
         self._count = 0
-        self.status = SUCCESS
-        return SUCCESS
+        self.status = repeats_on
+        return repeats_on
 
     def halt(self) -> None:
         self._count = 0
         DecoratorNode.halt(self)
+
+
+class RetryUntilSuccessful(CountedLoop):
+    """Ticks the child again after each FAILURE, up to ``num_attempts`` (-1: forever)."""
+
+    __slots__ = ()
+    limit_port = "num_attempts"
+    repeats_on = FAILURE
+    ends_on = SUCCESS
+    rereads_limit = True
+
+
+class Repeat(CountedLoop):
+    """Ticks the child again after each SUCCESS, ``num_cycles`` times (-1: forever); a
+    FAILURE of the child ends it with FAILURE."""
+
+    __slots__ = ()
+    limit_port = "num_cycles"
+    repeats_on = SUCCESS
+    ends_on = FAILURE
+    rereads_limit = False
 
 
 class RunOnce(DecoratorNode):
