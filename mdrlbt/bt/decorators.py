@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from mdrlbt.bt.gated import GatedDecorator
 from mdrlbt.bt.in_order import child_returned_idle
 from mdrlbt.bt.node import DecoratorNode
 from mdrlbt.bt.script_ports import bind_script
@@ -181,32 +182,21 @@ class RunOnce(DecoratorNode):
         return status
 
 
-class Precondition(DecoratorNode):
+class Precondition(GatedDecorator):
     """Ticks the child only if the ``if`` script holds (checked until the child starts
     RUNNING, then not again until it completes); otherwise returns ``else`` (FAILURE)."""
 
-    __slots__ = ("_condition", "_else_port", "_child_running")
+    __slots__ = ("_condition", "_else_port")
 
     def setup(self) -> None:
+        GatedDecorator.setup(self)
         self._condition = bind_script(self, "if")
         self._else_port = self.ports["else"]
-        self._child_running = False
 
     def execute_tick(self) -> Status:
         otherwise = self._else_port.get()
-        if not self._child_running and not self._condition.holds():
+        if not self._started and not self._condition.holds():
             if otherwise is not SKIPPED:
                 self.status = otherwise
             return otherwise
-        self._child_running = True
-        status = self.child.execute_tick()
-        if status is SUCCESS or status is FAILURE:
-            self.reset_child()
-            self._child_running = False
-        if status is not SKIPPED:
-            self.status = status
-        return status
-
-    def halt(self) -> None:
-        self._child_running = False
-        DecoratorNode.halt(self)
+        return self.tick_started_child()

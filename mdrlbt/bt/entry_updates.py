@@ -13,6 +13,7 @@ Deviation: halting SkipUnlessUpdated or WaitValueUpdate halts its RUNNING child 
 from __future__ import annotations
 
 from mdrlbt.bt.blackboard import UNSET, Entry
+from mdrlbt.bt.gated import GatedDecorator
 from mdrlbt.bt.node import ActionNode, DecoratorNode
 from mdrlbt.bt.ports import EntryInput, EntryOutput
 from mdrlbt.bt.status import FAILURE, RUNNING, SKIPPED, SUCCESS, Status
@@ -52,30 +53,27 @@ class WasEntryUpdated(ActionNode):
         return SUCCESS if self._watch.updated() else FAILURE
 
 
-class EntryUpdatedDecorator(DecoratorNode):
+class EntryUpdatedDecorator(GatedDecorator):
     """Ticks the child if ``entry`` was written since the last check (and keeps ticking a
-    RUNNING child); otherwise returns ``if_not_updated``."""
+    RUNNING child); otherwise returns ``if_not_updated``. As BT.CPP's, it does not reset a
+    child that completed."""
 
-    __slots__ = ("_watch", "_child_running")
+    __slots__ = ("_watch",)
     if_not_updated = SKIPPED
 
     def setup(self) -> None:
+        GatedDecorator.setup(self)
         self._watch = _VersionWatch(_watched_entry(self))
-        self._child_running = False
 
     def execute_tick(self) -> Status:
-        if not self._child_running and not self._watch.updated():
+        if not self._started and not self._watch.updated():
             status = self.if_not_updated
         else:
             status = self.child.execute_tick()
-            self._child_running = status is RUNNING
+            self._started = status is RUNNING
         if status is not SKIPPED:
             self.status = status
         return status
-
-    def halt(self) -> None:
-        self._child_running = False
-        DecoratorNode.halt(self)
 
 
 class SkipUnlessUpdated(EntryUpdatedDecorator):

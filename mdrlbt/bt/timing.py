@@ -13,19 +13,20 @@ counterpart: the next tick comes when the caller ticks.
 
 from __future__ import annotations
 
-from mdrlbt.bt.node import ActionNode, DecoratorNode
-from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
+from mdrlbt.bt.gated import GatedDecorator
+from mdrlbt.bt.node import ActionNode
+from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 
 
-class Timeout(DecoratorNode):
+class Timeout(GatedDecorator):
     """Halts the child and returns FAILURE when it has been RUNNING for ``msec`` or longer
     (checked at the start of each tick, before ticking the child)."""
 
-    __slots__ = ("_msec_port", "_started", "_deadline")
+    __slots__ = ("_msec_port", "_deadline")
 
     def setup(self) -> None:
+        GatedDecorator.setup(self)
         self._msec_port = self.ports["msec"]
-        self._started = False
         self._deadline = 0.0
 
     def execute_tick(self) -> Status:
@@ -40,28 +41,18 @@ class Timeout(DecoratorNode):
             self._started = False
             self.status = FAILURE
             return FAILURE
-        status = self.child.execute_tick()
-        if status is SUCCESS or status is FAILURE:
-            self._started = False
-            self.reset_child()
-        if status is not SKIPPED:
-            self.status = status
-        return status
-
-    def halt(self) -> None:
-        self._started = False
-        DecoratorNode.halt(self)
+        return self.tick_started_child()
 
 
-class Delay(DecoratorNode):
+class Delay(GatedDecorator):
     """Returns RUNNING on its first tick and until ``delay_msec`` have passed, then ticks the
     child (from the tick on which the delay has elapsed) until it completes."""
 
-    __slots__ = ("_msec_port", "_started", "_deadline")
+    __slots__ = ("_msec_port", "_deadline")
 
     def setup(self) -> None:
+        GatedDecorator.setup(self)
         self._msec_port = self.ports["delay_msec"]
-        self._started = False
         self._deadline = 0.0
 
     def execute_tick(self) -> Status:
@@ -73,17 +64,7 @@ class Delay(DecoratorNode):
             return RUNNING
         if clock() < self._deadline:
             return RUNNING
-        status = self.child.execute_tick()
-        if status is SUCCESS or status is FAILURE:
-            self._started = False
-            self.reset_child()
-        if status is not SKIPPED:
-            self.status = status
-        return status
-
-    def halt(self) -> None:
-        self._started = False
-        DecoratorNode.halt(self)
+        return self.tick_started_child()
 
 
 class Sleep(ActionNode):
