@@ -1,4 +1,5 @@
-"""What continuous and discrete SAC share: replay, readiness, temperature, reward signals.
+"""What continuous and discrete SAC share: replay, readiness, temperature, reward signals,
+the actor/twin-critic wiring (target copy, optimizer, Polyak update) and the joint step.
 
 ML-Agents' cadence: ``buffer_init_steps`` transitions are gathered before the first update,
 then one gradient step per ``steps_per_update`` recorded transitions (``update`` runs all that
@@ -8,6 +9,7 @@ are due at once). The temperature α = exp(log α) starts at ``init_entcoef`` an
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -17,6 +19,7 @@ from torch import nn
 from mdrlbt.rl.buffers import ReplayBuffer
 from mdrlbt.rl.config import BrainSettings, SACHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
+from mdrlbt.rl.networks import PolyakAverager, TwinCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
 from mdrlbt.rl.reward_signals import make_reward_signals
 from mdrlbt.rl.transitions import ActionSpace, Transitions
@@ -115,9 +118,28 @@ class OffPolicyLearner:
             self.step({name: loss}, signal.optimizer)
         return rewards
 
-    def make_optimizer(self, actor: nn.Module, critic: nn.Module) -> torch.optim.Optimizer:
+    def bind_actor_critic(self, actor: nn.Module, critic: TwinCritic) -> None:
+        """Own the actor and the twin critic, with the critic's frozen target copy, the one
+        optimizer of actor, critic and log α, and the Polyak update of the target."""
+        self.actor = actor
+        self.critic = critic
+        self.critic_target = copy.deepcopy(critic).requires_grad_(False)
         params = [*actor.parameters(), *critic.parameters(), self.log_alpha]
-        return torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
+        self.optimizer = torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
+        self.update_targets = PolyakAverager(self.critic_target, critic)
+
+    def apply_losses(
+        self,
+        alpha_loss: torch.Tensor,
+        critic_loss: torch.Tensor,
+        actor_loss: torch.Tensor,
+        alpha: torch.Tensor,
+    ) -> dict[str, float]:
+        """One optimizer step on the three losses, then the target update (τ)."""
+        losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
+        values = self.step(losses, self.optimizer)
+        self.update_targets(self.hp.tau)
+        return {**values, "alpha": float(alpha)}
 
     def step(
         self, losses: dict[str, torch.Tensor], optimizer: torch.optim.Optimizer
@@ -138,8 +160,13 @@ class OffPolicyLearner:
         optimizer.step()
         return values
 
-    def base_modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
-        parts: dict[str, nn.Module | torch.optim.Optimizer] = {}
+    def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
+        parts: dict[str, nn.Module | torch.optim.Optimizer] = {
+            "actor": self.actor,
+            "critic": self.critic,
+            "critic_target": self.critic_target,
+            "optimizer": self.optimizer,
+        }
         for name, signal in self.signals.items():
             parts[name] = signal
             parts[f"{name}_optimizer"] = signal.optimizer

@@ -12,14 +12,11 @@ Actions live in [-1, 1]; the driver maps them onto the environment's bounds.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import torch
-from torch import nn
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.networks import PolyakAverager, SquashedGaussianActor, TwinCritic
+from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import squashed_gaussian_sample
 from mdrlbt.rl.transitions import ActionSpace, Decision
@@ -33,11 +30,10 @@ class SAC(OffPolicyLearner):
             raise ValueError("SAC is for continuous actions; use DiscreteSAC for discrete ones")
         super().__init__(settings, obs_size, space, seed)
         net = settings.network_settings
-        self.actor = SquashedGaussianActor(obs_size, space.size, net)
-        self.critic = TwinCritic(obs_size + space.size, 1, net)
-        self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
-        self.optimizer = self.make_optimizer(self.actor, self.critic)
-        self.update_targets = PolyakAverager(self.critic_target, self.critic)
+        self.bind_actor_critic(
+            SquashedGaussianActor(obs_size, space.size, net),
+            TwinCritic(obs_size + space.size, 1, net),
+        )
         self.target_entropy = -float(space.size)
         self.critic_parameters = list(self.critic.parameters())
 
@@ -79,16 +75,4 @@ class SAC(OffPolicyLearner):
         q_pi = self.critic(torch.cat([batch.obs, actions_pi], -1)).min(0).values.squeeze(-1)
         self._critic_grad(True)
         actor_loss = (alpha * log_pi - q_pi).mean()
-        losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
-        values = self.step(losses, self.optimizer)
-        self.update_targets(self.hp.tau)
-        return {**values, "alpha": float(alpha)}
-
-    def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
-        return {
-            "actor": self.actor,
-            "critic": self.critic,
-            "critic_target": self.critic_target,
-            "optimizer": self.optimizer,
-            **self.base_modules(),
-        }
+        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha)

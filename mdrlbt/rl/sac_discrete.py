@@ -11,14 +11,11 @@ the valid ones.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import torch
-from torch import nn
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.networks import PolyakAverager, TwinCritic, mlp
+from mdrlbt.rl.networks import TwinCritic, mlp
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import (
     categorical_log_prob,
@@ -37,11 +34,9 @@ class DiscreteSAC(OffPolicyLearner):
             raise ValueError("DiscreteSAC is for discrete actions; use SAC for continuous ones")
         super().__init__(settings, obs_size, space, seed)
         net = settings.network_settings
-        self.actor = mlp(obs_size, space.size, net, out_gain=0.01)
-        self.critic = TwinCritic(obs_size, space.size, net)
-        self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
-        self.optimizer = self.make_optimizer(self.actor, self.critic)
-        self.update_targets = PolyakAverager(self.critic_target, self.critic)
+        self.bind_actor_critic(
+            mlp(obs_size, space.size, net, out_gain=0.01), TwinCritic(obs_size, space.size, net)
+        )
 
     def act(
         self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
@@ -82,16 +77,4 @@ class DiscreteSAC(OffPolicyLearner):
 
         min_q = q_all.detach().min(0).values
         actor_loss = (pi * (alpha * log_pi - min_q)).sum(-1).mean()
-        losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
-        values = self.step(losses, self.optimizer)
-        self.update_targets(self.hp.tau)
-        return {**values, "alpha": float(alpha)}
-
-    def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
-        return {
-            "actor": self.actor,
-            "critic": self.critic,
-            "critic_target": self.critic_target,
-            "optimizer": self.optimizer,
-            **self.base_modules(),
-        }
+        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha)
