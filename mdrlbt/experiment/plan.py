@@ -9,9 +9,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.yaml_model import did_you_mean
 from mdrlbt.experiment.table import Row
 from mdrlbt.experiment.table_loader import LoadedTable
-from mdrlbt.sim.task_loader import did_you_mean
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mdrlbt.dsl.diagnostics import Diagnostic
-from mdrlbt.sim.task_loader import did_you_mean
+from mdrlbt.dsl.yaml_model import did_you_mean
 
 if TYPE_CHECKING:
     from mdrlbt.experiment.table_loader import LoadedTable

@@ -18,8 +18,9 @@ import numpy as np
 import numpy.typing as npt
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.yaml_model import did_you_mean
 from mdrlbt.sim.geometry import Walls, yaw_of_quaternion
-from mdrlbt.sim.task_loader import WALL_TAG, LoadedTask, did_you_mean
+from mdrlbt.sim.task_loader import WALL_TAG, LoadedTask
 
 WALL_GROUP = 1
 OBJECT_GROUP = 2

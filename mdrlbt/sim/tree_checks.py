@@ -17,6 +17,7 @@ from typing import Protocol
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.model import Attribute, NodeDoc, TreeDocument
+from mdrlbt.dsl.yaml_model import did_you_mean
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
 from mdrlbt.sim.scenario_catalog import (
     GOAL_PREDICATES,
@@ -26,7 +27,6 @@ from mdrlbt.sim.scenario_catalog import (
     scenario_names,
     split_names,
 )
-from mdrlbt.sim.task_loader import did_you_mean
 
 _NAMED_PORTS = ("task", "item", "object")
 _LIST_PORTS = {"objects": "object"}
