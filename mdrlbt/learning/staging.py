@@ -11,27 +11,24 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mdrlbt.rl.buffers import TransitionStore
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 if TYPE_CHECKING:
     from mdrlbt.learning.brain import Brain
 
 
-class Staging:
+class Staging(TransitionStore):
+    """A batch being staged: :class:`TransitionStore`'s columns, filled from a brain's
+    pending transitions (``add``) and handed over as views (``take``)."""
+
     def __init__(self, capacity: int, obs_size: int, space: ActionSpace) -> None:
-        action_shape = (capacity,) if space.discrete else (capacity, space.size)
-        self.count = 0
-        self.slots = np.zeros(capacity, dtype=np.int64)
-        self.obs = np.zeros((capacity, obs_size), dtype=np.float32)
-        self.next_obs = np.zeros((capacity, obs_size), dtype=np.float32)
-        self.actions = np.zeros(action_shape, dtype=np.int64 if space.discrete else np.float32)
-        self.rewards = np.zeros(capacity, dtype=np.float32)
-        self.steps = np.ones(capacity, dtype=np.float32)
-        self.terminated = np.zeros(capacity, dtype=bool)
-        self.truncated = np.zeros(capacity, dtype=bool)
-        self.log_probs = np.zeros(capacity, dtype=np.float32)
+        super().__init__(capacity, obs_size, space)
+        # Staged masks exist for every action space (a batch carries them only when its
+        # transitions brought them); a buffer keeps them for discrete spaces only.
         self.masks = np.ones((capacity, space.size), dtype=bool)
         self.next_masks = np.ones((capacity, space.size), dtype=bool)
+        self.count = 0
         self._staged = np.zeros(capacity, dtype=bool)
         self._with_masks = False
 
