@@ -16,9 +16,11 @@ import numpy as np
 import torch
 from torch import nn
 
+from mdrlbt.rl.adam_step import fused_adam_step
 from mdrlbt.rl.buffers import ReplayBuffer
 from mdrlbt.rl.config import BrainSettings, SACHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
+from mdrlbt.rl.flat_gradients import FlatGradients
 from mdrlbt.rl.networks import PolyakAverager, TwinCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
 from mdrlbt.rl.reward_signals import make_reward_signals
@@ -126,6 +128,7 @@ class OffPolicyLearner:
         self.critic_target = copy.deepcopy(critic).requires_grad_(False)
         params = [*actor.parameters(), *critic.parameters(), self.log_alpha]
         self.optimizer = torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
+        self.gradients = FlatGradients(params)
         self.update_targets = PolyakAverager(self.critic_target, critic)
 
     def apply_losses(
@@ -137,17 +140,23 @@ class OffPolicyLearner:
     ) -> dict[str, float]:
         """One optimizer step on the three losses, then the target update (τ)."""
         losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
-        values = self.step(losses, self.optimizer)
+        values = self.step(losses, self.optimizer, self.gradients)
         self.update_targets(self.hp.tau)
         return {**values, "alpha": float(alpha)}
 
     def step(
-        self, losses: dict[str, torch.Tensor], optimizer: torch.optim.Optimizer
+        self,
+        losses: dict[str, torch.Tensor],
+        optimizer: torch.optim.Optimizer,
+        gradients: FlatGradients | None = None,
     ) -> dict[str, float]:
         """Check every loss is finite, then one backward pass and one step on their sum.
 
         The losses touch disjoint parameters (the actor's path through the critic has the
         critic's parameters frozen), so the summed backward gives each its own gradient.
+        With ``gradients`` (the optimizer's parameters in one flat buffer) zeroing is one op
+        and Adam runs its fused kernel directly (``fused_adam_step``); same values as
+        ``zero_grad`` + ``optimizer.step()``.
         """
         values = {}
         for name, loss in losses.items():
@@ -155,9 +164,12 @@ class OffPolicyLearner:
             if not math.isfinite(value):
                 raise TrainingDiverged(name, value, self.updates)
             values[name] = value
-        optimizer.zero_grad(set_to_none=True)
+        if gradients is None:
+            optimizer.zero_grad(set_to_none=True)
+        else:
+            gradients.zero()
         sum(losses.values()).backward()
-        optimizer.step()
+        fused_adam_step(optimizer)
         return values
 
     def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
