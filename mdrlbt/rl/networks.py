@@ -16,6 +16,7 @@ from torch import nn
 from mdrlbt.rl.config import NetworkSettings
 
 _ACTIVATIONS: dict[str, type[nn.Module]] = {"relu": nn.ReLU, "tanh": nn.Tanh}
+_ACTIVATION_FUNCTIONS = {"relu": torch.relu, "tanh": torch.tanh}
 
 
 def mlp(
@@ -45,9 +46,17 @@ class SquashedGaussianActor(nn.Module):
         super().__init__()
         self.action_size = action_size
         self.body = mlp(obs_size, 2 * action_size, settings)
+        # The forward pass calls the layers' functions on these (live) parameters: SAC runs
+        # it four times per update, and nn.Module.__call__ costs more than a 64-unit layer.
+        self._linears = [(m.weight, m.bias) for m in self.body if isinstance(m, nn.Linear)]
+        self._activation = _ACTIVATION_FUNCTIONS[settings.activation]
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        out = self.body(obs)
+        out = obs
+        for index, (weight, bias) in enumerate(self._linears):
+            if index:
+                out = self._activation(out)
+            out = nn.functional.linear(out, weight, bias)
         return out[..., : self.action_size], out[..., self.action_size :]
 
 
@@ -91,9 +100,17 @@ class EnsembleMLP(nn.Module):
             size = settings.hidden_units
         layers.append(EnsembleLinear(members, size, out_size, out_gains or (1.0,)))
         self.layers = nn.Sequential(*layers)
+        # Live parameters of the layers, for a forward pass without nn.Module.__call__.
+        self._linears = [(m.weight, m.bias) for m in layers if isinstance(m, EnsembleLinear)]
+        self._activation = _ACTIVATION_FUNCTIONS[settings.activation]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.layers(x.unsqueeze(0).expand(self.members, -1, -1))
+        out = x.unsqueeze(0).expand(self.members, -1, -1)
+        for index, (weight, bias) in enumerate(self._linears):
+            if index:
+                out = self._activation(out)
+            out = torch.baddbmm(bias, out, weight)
+        return out
 
 
 class TwinCritic(EnsembleMLP):
