@@ -59,6 +59,12 @@ class SquashedGaussianActor(nn.Module):
             out = nn.functional.linear(out, weight, bias)
         return out[..., : self.action_size], out[..., self.action_size :]
 
+    def numpy_body(self) -> NumpyMLP:
+        """The body as numpy views of the live parameters, outputs ``[mean | log_std]``."""
+        relu = self._activation is torch.relu
+        layers = [(w.detach().numpy().T, b.detach().numpy()) for w, b in self._linears]
+        return NumpyMLP(layers, "relu" if relu else "tanh", 2 * self.action_size)
+
 
 class EnsembleLinear(nn.Module):
     """``members`` independent linear layers applied as one batched matmul."""

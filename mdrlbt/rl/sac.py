@@ -12,13 +12,15 @@ Actions live in [-1, 1]; the driver maps them onto the environment's bounds.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import torch
 
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
-from mdrlbt.rl.sampling import squashed_gaussian_sample
+from mdrlbt.rl.sampling import LOG_STD_MAX, LOG_STD_MIN, squashed_gaussian_sample
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 
@@ -36,6 +38,7 @@ class SAC(OffPolicyLearner):
         )
         self.target_entropy = -float(space.size)
         self.critic_parameters = list(self.critic.parameters())
+        self.numpy_actor = self.actor.numpy_body()
 
     def _critic_grad(self, enabled: bool) -> None:
         """Freeze the critic while the actor's loss goes through it (gradients reach ã only)."""
@@ -45,14 +48,15 @@ class SAC(OffPolicyLearner):
     def act(
         self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
     ) -> Decision:
-        with torch.inference_mode():
-            mean, log_std = self.actor(torch.from_numpy(self.normalizer.normalize(obs)))
-            if deterministic:
-                actions = torch.tanh(mean)
-                log_probs = torch.zeros(mean.shape[0])
-            else:
-                actions, log_probs = squashed_gaussian_sample(mean, log_std, self.generator)
-        return Decision(actions.numpy(), log_probs.numpy())
+        """The actor runs in numpy (``NumpyMLP``); the noise still comes from the learner's
+        torch generator, drawn exactly as ``squashed_gaussian_sample`` draws it."""
+        out = self.numpy_actor(self.normalizer.normalize(obs))
+        size = self.space.size
+        mean, log_std = out[:, :size], out[:, size:]
+        if deterministic:
+            return Decision(np.tanh(mean), np.zeros(mean.shape[0], dtype=np.float32))
+        noise = torch.randn(mean.shape, generator=self.generator).numpy()
+        return Decision(*_numpy_squashed_gaussian(mean, log_std, noise))
 
     def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
         mean, log_std = self.actor(batch.obs)
@@ -76,3 +80,18 @@ class SAC(OffPolicyLearner):
         self._critic_grad(True)
         actor_loss = (alpha * log_pi - q_pi).mean()
         return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha)
+
+
+_HALF_LOG_2PI = np.float32(0.5 * math.log(2.0 * math.pi))
+_LOG_2 = np.float32(math.log(2.0))
+
+
+def _numpy_squashed_gaussian(
+    mean: np.ndarray, log_std: np.ndarray, noise: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``squashed_gaussian_sample`` in numpy, given its standard normal ``noise``."""
+    log_std = np.clip(log_std, LOG_STD_MIN, LOG_STD_MAX)
+    pre_tanh = mean + noise * np.exp(log_std)
+    log_prob = (-0.5 * noise * noise - log_std - _HALF_LOG_2PI).sum(-1)
+    correction = 2.0 * (_LOG_2 - pre_tanh - np.logaddexp(0.0, -2.0 * pre_tanh))
+    return np.tanh(pre_tanh), log_prob - correction.sum(-1)
