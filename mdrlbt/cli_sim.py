@@ -47,6 +47,12 @@ def eval_command(
     plot: Annotated[
         Path | None, typer.Option("--plot", help="Write score and time histograms (PNG).")
     ] = None,
+    stochastic: Annotated[
+        bool,
+        typer.Option(
+            "--stochastic", help="Sample the trained policies' actions (default: greedy)."
+        ),
+    ] = False,
 ) -> None:
     """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
     and time and the completion rate."""
@@ -59,7 +65,7 @@ def eval_command(
 
     copies = copies_for(episodes, envs)
     try:
-        run = prepare(str(tree), copies, seed)
+        run = prepare(str(tree), copies, seed, deterministic=not stochastic)
     except DiagnosticError as error:
         _invalid(error.diagnostics)
     progress = Progress(

@@ -258,11 +258,12 @@ class PreparedRun:
     scenario: str
 
 
-def prepare(path: str, envs: int, seed: int) -> PreparedRun:
+def prepare(path: str, envs: int, seed: int, deterministic: bool = True) -> PreparedRun:
     """Load ``path`` (a tree file, or a training run directory through the trainer's
-    ``load_trained``) and build its world of ``envs`` copies."""
+    ``load_trained``; its policies act greedily unless ``deterministic`` is false) and build
+    its world of ``envs`` copies."""
     if Path(path).is_dir():
-        return _prepare_run_directory(path, envs, seed)
+        return _prepare_run_directory(path, envs, seed, deterministic)
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
     from mdrlbt.sim.world import World
@@ -287,7 +288,7 @@ def prepare(path: str, envs: int, seed: int) -> PreparedRun:
     return PreparedRun(world, trees, loop, world.config.scenario)
 
 
-def _prepare_run_directory(path: str, envs: int, seed: int) -> PreparedRun:
+def _prepare_run_directory(path: str, envs: int, seed: int, deterministic: bool) -> PreparedRun:
     """A trained run: ``mdrlbt.train.load_trained(path, envs, seed)`` is expected to return a
     ``PreparedRun`` whose loop ticks with the learning ``ControlLoop`` (brains frozen)."""
     try:
@@ -304,7 +305,7 @@ def _prepare_run_directory(path: str, envs: int, seed: int) -> PreparedRun:
                 )
             ]
         ) from None
-    prepared: PreparedRun = load_trained(path, envs, seed)
+    prepared: PreparedRun = load_trained(path, envs, seed, deterministic)
     return prepared
 
 

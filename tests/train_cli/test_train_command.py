@@ -120,6 +120,19 @@ def test_a_trained_run_evaluates_through_eval(app: typer.Typer, tree: Path, tmp_
     assert '"episodes": 3' in out
 
 
+def test_stochastic_eval_samples_where_greedy_eval_does_not(
+    app: typer.Typer, tree: Path, tmp_path: Path
+) -> None:
+    run = tmp_path / "run"
+    assert run_cli(app, "train", tree, "--steps", "100", "--envs", "2", "--run-dir", run)[0] == 0
+    args = ("eval", run, "--episodes", "4", "--envs", "4", "--seed", "3", "--json")
+    greedy = [run_cli(app, *args)[1] for _ in range(2)]
+    sampled = [run_cli(app, *args, "--stochastic")[1] for _ in range(2)]
+    assert greedy[0] == greedy[1]  # seeded: both modes repeat exactly
+    assert sampled[0] == sampled[1]
+    assert greedy[0] != sampled[0]
+
+
 def write_run(app: typer.Typer, tree: Path, run: Path) -> None:
     code, _, err = run_cli(app, "train", tree, "--steps", "100", "--envs", "2", "--run-dir", run)
     assert code == 0, err
