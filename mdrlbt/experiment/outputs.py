@@ -75,11 +75,13 @@ def _number(value: Any, digits: int = 2) -> str:
 
 
 def _steps(value: Any) -> str:
+    """Step counts as the paper writes them (``1e7``, ``3e7``) from a million up, else with
+    thousands separators, so a column never mixes ``1e5`` with ``120,000``."""
     if value is None or value == 0:
         return "-"
     exponent = len(str(int(value))) - 1
     mantissa = value / 10**exponent
-    if exponent >= 5 and abs(mantissa - round(mantissa)) < 1e-9:
+    if exponent >= 6 and abs(mantissa - round(mantissa)) < 1e-9:
         return f"{round(mantissa)}e{exponent}"
     return f"{int(value):,}"
 

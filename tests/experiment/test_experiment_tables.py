@@ -141,3 +141,14 @@ def test_option_pre_navigator_matches_bt_ppo() -> None:
     ppo = load_document(str(ROOT / "trees" / "exp1_bt_ppo.yaml")).brains["navigator"]
     for field in ("observations", "actions", "network_settings"):
         assert pre.settings.get(field) == ppo.settings.get(field), field
+
+
+@pytest.mark.parametrize(
+    ("value", "text"),
+    [(None, "-"), (0, "-"), (100000, "100,000"), (120000, "120,000"), (1e7, "1e7"),
+     (3e7, "3e7"), (2500000, "2,500,000")],
+)  # fmt: skip
+def test_step_counts_print_as_the_paper_writes_them(value: float | None, text: str) -> None:
+    from mdrlbt.experiment.outputs import _steps
+
+    assert _steps(value) == text
