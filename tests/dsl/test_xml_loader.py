@@ -6,9 +6,9 @@ import os
 from pathlib import Path
 
 import pytest
+from doc_outline import outline
 
 from mdrlbt.dsl.loader import read_document
-from mdrlbt.dsl.model import NodeDoc
 from mdrlbt.dsl.source import SourceText
 from mdrlbt.dsl.xml_loader import load_xml
 
@@ -40,14 +40,6 @@ def load(text: str, path: str = "t.xml"):
 
 def messages(text: str) -> list[str]:
     return [str(d) for d in load(text)[1]]
-
-
-def outline(node: NodeDoc, depth: int = 0) -> list[str]:
-    attrs = " ".join(f"{k}={a.value}" for k, a in node.attrs.items())
-    lines = [f"{'  ' * depth}{node.kind} {attrs}".rstrip()]
-    for child in node.children:
-        lines.extend(outline(child, depth + 1))
-    return lines
 
 
 def test_btcpp_file_loads_with_both_node_forms() -> None:

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from doc_outline import outline
 
-from mdrlbt.dsl.model import NodeDoc
 from mdrlbt.dsl.source import SourceText
 from mdrlbt.dsl.yaml_loader import load_yaml
 
@@ -36,14 +36,6 @@ def load(text: str):
 def messages(text: str) -> list[str]:
     doc, diagnostics = load(text)
     return [str(d) for d in diagnostics]
-
-
-def outline(node: NodeDoc, depth: int = 0) -> list[str]:
-    attrs = " ".join(f"{k}={a.value}" for k, a in node.attrs.items())
-    lines = [f"{'  ' * depth}{node.kind} {attrs}".rstrip()]
-    for child in node.children:
-        lines.extend(outline(child, depth + 1))
-    return lines
 
 
 def test_good_file_reads_as_a_tree_with_attribute_source_text() -> None:
