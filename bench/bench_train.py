@@ -12,7 +12,11 @@ normalization, one torch thread and one OpenBLAS thread each. mdrlbt runs the be
 physics and ray casts). steps/s counts env-steps (control steps of all copies) per
 wall-clock second, collection and updates, from construction to the end of training,
 after an untimed warm-up of both; rounds alternate the sides and the median is printed.
-The physics and the ray casts (the same calls on both sides) bound what either can reach.
+
+The physics and the ray casts (the same calls on both sides) bound what either can reach, so
+a third line measures that floor: the same 32 copies stepped with random move4 actions and
+observed as the tree observes them (rays, target, self), resets included, with no policy and
+no learning. ``floor / SB3`` is the most any trainer could gain over SB3 on this task.
 """
 
 from __future__ import annotations
@@ -55,6 +59,28 @@ def mdrlbt_round(steps: int, seed: int) -> float:
     return result.steps / seconds
 
 
+def floor_round(steps: int, seed: int) -> float:
+    import numpy as np
+
+    from mdrlbt.sim.world import World
+
+    def run() -> int:
+        world = World("fire_rescue_1", N_ENVS, seed=seed)
+        rng = np.random.default_rng(seed)
+        world.reset()
+        for _ in range(steps // N_ENVS):
+            world.set_actions(rng.integers(0, 4, N_ENVS))
+            world.step()
+            world.observe(["rays", "target", "self"])
+            finished = world.state.finished
+            if finished.any():
+                world.reset(finished)
+        return steps // N_ENVS * N_ENVS
+
+    stepped, seconds = timed(run)
+    return stepped / seconds
+
+
 def sb3_round(steps: int, seed: int) -> float:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
@@ -94,11 +120,11 @@ def main() -> None:
     # whichever side ran first would pay for it
     mdrlbt_round(2048, 99)
     sb3_round(2048, 99)
-    speeds: dict[str, list[float]] = {"mdrlbt train (BT_ppo tree)": [], "Stable-Baselines3 PPO": []}
+    trainers = [("mdrlbt train (BT_ppo tree)", mdrlbt_round), ("Stable-Baselines3 PPO", sb3_round)]
+    floor = ("simulation floor (no learning)", floor_round)
+    speeds: dict[str, list[float]] = {name: [] for name, _ in [*trainers, floor]}
     for round_index in range(rounds):
-        sides = [("mdrlbt train (BT_ppo tree)", mdrlbt_round), ("Stable-Baselines3 PPO", sb3_round)]
-        if round_index % 2:
-            sides.reverse()
+        sides = [*(reversed(trainers) if round_index % 2 else trainers), floor]
         for name, measure in sides:
             speeds[name].append(measure(steps, round_index))
             console.print(f"round {round_index + 1}: {name}: {speeds[name][-1]:,.0f} env-steps/s")
@@ -111,6 +137,8 @@ def main() -> None:
         rounds_text = " ".join(f"{value:,.0f}" for value in values)
         table.add_row(name, f"{median:,.0f}", rounds_text, f"{median / base:.2f}x")
     console.print(table)
+    ceiling = statistics.median(speeds[floor[0]]) / base
+    console.print(f"most any trainer could reach here (floor / SB3): {ceiling:.2f}x")
 
 
 if __name__ == "__main__":

@@ -73,6 +73,8 @@ class NodeType:
     factory: Callable[[], type] | type | None = None
     description: str = ""
     learning: bool = False
+    drives: bool = False
+    """Sets the agent's motion controls while running: two such nodes must not run at once."""
 
     def port(self, name: str) -> PortSpec | None:
         for spec in self.ports:

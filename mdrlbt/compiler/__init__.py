@@ -8,8 +8,8 @@
     status = tree.tick_once()
 
 Checks are small functions, one idea each (``node_checks``, ``subtree_checks``,
-``brain_checks``); every walk is iterative, so a tree 10 000 levels deep checks and builds
-without RecursionError (ticking it raises Python's recursion limit to fit, see
+``brain_checks``, ``drive_checks``); every walk is iterative, so a tree 10 000 levels deep
+checks and builds without RecursionError (ticking it raises Python's recursion limit to fit, see
 :mod:`mdrlbt.bt.tree`).
 """
 
@@ -20,6 +20,7 @@ from mdrlbt.compiler.blueprint import Blueprint
 from mdrlbt.compiler.brain_checks import check_brains
 from mdrlbt.compiler.build import build_blueprint
 from mdrlbt.compiler.context import CheckContext
+from mdrlbt.compiler.drive_checks import check_concurrent_drivers
 from mdrlbt.compiler.node_checks import check_nodes
 from mdrlbt.compiler.subtree_checks import (
     check_main_tree,
@@ -37,6 +38,7 @@ DOCUMENT_CHECKS = (
     check_subtree_ids,
     check_subtree_recursion,
     check_brains,
+    check_concurrent_drivers,
 )
 
 

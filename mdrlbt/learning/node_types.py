@@ -51,6 +51,7 @@ LEARN = NodeType(
     UnavailableLearningAction,
     "Learning action node: a policy acts until the goal holds (Algorithm 2).",
     learning=True,
+    drives=True,
 )
 
 

@@ -80,6 +80,7 @@ SCENARIO_NODE_TYPES = (
         description="Scripted navigation to the object around the walls, keeping out of "
         "zones the rules forbid (the hand-written BT baseline); Running while moving, "
         "Success when reached, Failure if absent or unreachable.",
+        drives=True,
     ),
     NodeType(
         "SetNearest",

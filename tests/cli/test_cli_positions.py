@@ -43,3 +43,23 @@ def test_validate_maps_columns_back_through_xml_entities(tmp_path: Path) -> None
     )
     result = runner.invoke(cli.app, ["validate", str(path)])
     assert result.stdout == f"{path}:2:44: {SKIP_IF_MESSAGE}\n"
+
+
+def test_validate_refuses_move_to_and_learn_running_at_once(tmp_path: Path) -> None:
+    path = tmp_path / "t.yaml"
+    path.write_text(
+        "mdrlbt: 1\nscenario: fire_rescue_1\n"
+        "brains:\n  nav: {algorithm: ppo, observations: [rays, target, self], actions: move4}\n"
+        "root:\n  Parallel:\n    success_count: 1\n    children:\n"
+        "      - MoveTo: {object: victim}\n"
+        "      - Learn: {brain: nav, goal: reach, target: fire}\n",
+        encoding="utf-8",
+    )
+    result = runner.invoke(cli.app, ["validate", str(path)])
+    assert (result.exit_code, result.stdout) == (
+        2,
+        f"{path}:10:9: error: Learn and MoveTo (line 9) both drive the agent and would run at "
+        "once under Parallel (line 6); only one node may set the controls at a time (run them "
+        "one after the other under a Sequence or Fallback, or keep a single driving branch in "
+        "the Parallel)\n",
+    )
