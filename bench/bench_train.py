@@ -6,7 +6,10 @@ PPO on the same fire_rescue_1 task, side by side, one run.
 
 Both sides train the same number of copies (32) with the same PPO sizes: 8192-step rollouts
 (256 per copy), 3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation
-normalization, one torch thread and one OpenBLAS thread each. mdrlbt runs the behavior tree
+normalization and one OpenBLAS thread. Torch threads: mdrlbt runs as ``mdrlbt train`` does
+(torch's default, one per core: it acts with numpy, so torch only runs in the updates, while
+the physics threads are idle); SB3 runs with 1 and with 2 torch threads and the faster of
+the two is the baseline of the ratios. mdrlbt runs the behavior tree
 (three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through
 ``mdrlbt.sim.sb3_vec_env`` (rays, self, tasks, targets: a larger observation, the same
 physics and ray casts). steps/s counts env-steps (control steps of all copies) per
@@ -115,20 +118,25 @@ def main() -> None:
     flags = parser.parse_args()
     steps = flags.steps or (16_384 if flags.quick else 65_536)
     rounds = flags.rounds or (1 if flags.quick else 2)
-    torch.set_num_threads(1)
     # untimed warm-up of both sides: the first optimizer loads torch._dynamo (seconds), and
     # whichever side ran first would pay for it
     mdrlbt_round(2048, 99)
     sb3_round(2048, 99)
-    trainers = [("mdrlbt train (BT_ppo tree)", mdrlbt_round), ("Stable-Baselines3 PPO", sb3_round)]
-    floor = ("simulation floor (no learning)", floor_round)
-    speeds: dict[str, list[float]] = {name: [] for name, _ in [*trainers, floor]}
+    cores = torch.get_num_threads()
+    trainers = [
+        (f"mdrlbt train (BT_ppo tree), {cores} torch threads", mdrlbt_round, cores),
+        ("Stable-Baselines3 PPO, 1 torch thread", sb3_round, 1),
+        ("Stable-Baselines3 PPO, 2 torch threads", sb3_round, 2),
+    ]
+    floor = ("simulation floor (no learning)", floor_round, 1)
+    speeds: dict[str, list[float]] = {name: [] for name, _, _ in [*trainers, floor]}
     for round_index in range(rounds):
         sides = [*(reversed(trainers) if round_index % 2 else trainers), floor]
-        for name, measure in sides:
+        for name, measure, threads in sides:
+            torch.set_num_threads(threads)
             speeds[name].append(measure(steps, round_index))
             console.print(f"round {round_index + 1}: {name}: {speeds[name][-1]:,.0f} env-steps/s")
-    base = statistics.median(speeds["Stable-Baselines3 PPO"])
+    base = max(statistics.median(speeds[name]) for name, _, _ in trainers[1:])
     table = Table(title=f"Training fire_rescue_1, {N_ENVS} copies, {steps:,} env-steps per round")
     for column in ("implementation", "env-steps/s (median)", "per round", "ratio vs SB3"):
         table.add_column(column, justify="left" if column == "implementation" else "right")
@@ -138,7 +146,8 @@ def main() -> None:
         table.add_row(name, f"{median:,.0f}", rounds_text, f"{median / base:.2f}x")
     console.print(table)
     ceiling = statistics.median(speeds[floor[0]]) / base
-    console.print(f"most any trainer could reach here (floor / SB3): {ceiling:.2f}x")
+    console.print(f"ratios are against the faster SB3; floor / SB3 = {ceiling:.2f}x is the most")
+    console.print("any trainer could gain over it on this task")
 
 
 if __name__ == "__main__":

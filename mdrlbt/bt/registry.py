@@ -139,6 +139,7 @@ def register_node(
     min_children: int = 0,
     max_children: int | None = 0,
     description: str = "",
+    drives: bool = False,
     registry: Registry | None = None,
 ) -> Callable[[type], type]:
     """Class decorator that registers a custom node::
@@ -157,6 +158,7 @@ def register_node(
                 max_children=max_children,
                 factory=cls,
                 description=description or (cls.__doc__ or "").strip().split("\n")[0],
+                drives=drives,
             )
         )
         return cls

@@ -4,7 +4,7 @@ ParallelAll do, SubTrees included (``mdrlbt.compiler.drive_checks``)."""
 from __future__ import annotations
 
 from mdrlbt.bt.node import ActionNode
-from mdrlbt.bt.registry import Category, NodeType, PortSpec, Registry
+from mdrlbt.bt.registry import PortSpec, Registry, register_node
 from mdrlbt.bt.testing import document, node, scripted_registry
 from mdrlbt.compiler import check
 
@@ -13,10 +13,12 @@ OK = node("AlwaysSuccess")
 
 def driving_registry() -> Registry:
     registry = scripted_registry()
-    registry.add(
-        NodeType("Drive", Category.ACTION, (PortSpec("to", str, default=""),), factory=ActionNode,
-                 drives=True)
-    )  # fmt: skip
+
+    @register_node("Drive", ports=(PortSpec("to", str, default=""),), drives=True,
+                   registry=registry)  # fmt: skip
+    class Drive(ActionNode):
+        """Sets the controls while running."""
+
     return registry
 
 
