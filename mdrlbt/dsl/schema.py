@@ -5,9 +5,13 @@ Hook it into the YAML language server with a first line
 ``# yaml-language-server: $schema=./mdrlbt.schema.json`` (from ``mdrlbt schema -o``).
 
 Every registered kind gets its own branch (its ports as properties, ``children:`` or
-``child:`` by category); kinds the registry does not know (custom nodes declared in
-``node_models:``) match a generic branch that excludes the known names, so a typo in a
-known kind's port is still flagged.
+``child:`` by category). A file without ``node_models:`` may use registered kinds only, so a
+misspelt kind is flagged. In a file with ``node_models:``, kinds the registry does not know
+(the custom nodes declared there) match a generic branch that excludes the known names, so a
+typo in a known kind's port is still flagged. The two cases are two families of node
+definitions (``node`` and ``open_node``), chosen by an if/then/else at the top: JSON Schema
+cannot make a nested ``$ref`` depend on a key at the top otherwise (short of ``$dynamicRef``,
+which editors do not follow).
 """
 
 from __future__ import annotations
@@ -58,24 +62,24 @@ def _port_schema(port: PortSpec) -> dict[str, Any]:
     return schema
 
 
-def _children_schema(node_type: NodeType) -> dict[str, Any]:
+def _children_schema(node_type: NodeType, node_ref: str) -> dict[str, Any]:
     if node_type.max_children == 0:
         return {}
-    children: dict[str, Any] = {"type": "array", "items": {"$ref": "#/$defs/node"}}
+    children: dict[str, Any] = {"type": "array", "items": {"$ref": node_ref}}
     if node_type.min_children:
         children["minItems"] = node_type.min_children
     if node_type.max_children is not None:
         children["maxItems"] = node_type.max_children
     found = {"children": children}
     if node_type.max_children == 1:
-        found["child"] = {"$ref": "#/$defs/node"}
+        found["child"] = {"$ref": node_ref}
     return found
 
 
-def _kind_schema(node_type: NodeType) -> dict[str, Any]:
+def _kind_schema(node_type: NodeType, node_ref: str) -> dict[str, Any]:
     properties: dict[str, Any] = dict(COMMON_ATTRIBUTES)
     properties.update({port.name: _port_schema(port) for port in node_type.ports})
-    properties.update(_children_schema(node_type))
+    properties.update(_children_schema(node_type, node_ref))
     body: dict[str, Any] = {
         "type": ["object", "null"],
         "properties": properties,
@@ -97,38 +101,56 @@ def _kind_schema(node_type: NodeType) -> dict[str, Any]:
     }
 
 
-def _node_defs(registry: Registry) -> dict[str, Any]:
+def _node_family(registry: Registry, prefix: str, custom_kinds: bool) -> dict[str, Any]:
+    """``{prefix}node`` and its kinds; with ``custom_kinds``, unknown kinds are accepted too."""
+    node_ref = f"#/$defs/{prefix}node"
     known = sorted(t.name for t in registry)
     bare_ok = sorted(
         t.name for t in registry if not any(p.required for p in t.ports) and t.min_children == 0
     )
-    defs: dict[str, Any] = {f"kind_{t.name}": _kind_schema(t) for t in registry}
-    generic_body = {
-        "type": ["object", "null"],
-        "properties": {
-            "children": {"type": "array", "items": {"$ref": "#/$defs/node"}},
-            "child": {"$ref": "#/$defs/node"},
-        },
-        "additionalProperties": TEXT,
-    }
-    unknown_name = {"pattern": NAME, "not": {"enum": known + list(WRAPPER_ELEMENTS)}}
-    defs["custom_node"] = {
-        "type": "object",
-        "minProperties": 1,
-        "maxProperties": 1,
-        "propertyNames": unknown_name,
-        "additionalProperties": generic_body,
-        "description": "a node kind declared under node_models:",
-    }
-    defs["node"] = {
-        "anyOf": [
-            {"type": "string", "enum": bare_ok},
-            {"type": "string", **unknown_name},
-            *({"$ref": f"#/$defs/kind_{name}"} for name in known),
-            {"$ref": "#/$defs/custom_node"},
-        ]
-    }
+    defs: dict[str, Any] = {f"{prefix}kind_{t.name}": _kind_schema(t, node_ref) for t in registry}
+    branches: list[dict[str, Any]] = [
+        {"type": "string", "enum": bare_ok},
+        *({"$ref": f"#/$defs/{prefix}kind_{name}"} for name in known),
+    ]
+    if custom_kinds:
+        unknown_name = {"pattern": NAME, "not": {"enum": known + list(WRAPPER_ELEMENTS)}}
+        generic_body = {
+            "type": ["object", "null"],
+            "properties": {
+                "children": {"type": "array", "items": {"$ref": node_ref}},
+                "child": {"$ref": node_ref},
+            },
+            "additionalProperties": TEXT,
+        }
+        defs[f"{prefix}custom_node"] = {
+            "type": "object",
+            "minProperties": 1,
+            "maxProperties": 1,
+            "propertyNames": unknown_name,
+            "additionalProperties": generic_body,
+            "description": "a node kind declared under node_models:",
+        }
+        branches[1:1] = [{"type": "string", **unknown_name}]
+        branches.append({"$ref": f"#/$defs/{prefix}custom_node"})
+    defs[f"{prefix}node"] = {"anyOf": branches}
     return defs
+
+
+def _node_defs(registry: Registry) -> dict[str, Any]:
+    return {
+        **_node_family(registry, "", custom_kinds=False),
+        **_node_family(registry, "open_", custom_kinds=True),
+    }
+
+
+def _trees_of(node_ref: str) -> dict[str, Any]:
+    return {
+        "properties": {
+            "root": {"$ref": node_ref},
+            "subtrees": {"additionalProperties": {"$ref": node_ref}},
+        }
+    }
 
 
 def _brain_defs() -> dict[str, Any]:
@@ -193,14 +215,17 @@ def tree_schema(registry: Registry) -> dict[str, Any]:
                 "additionalProperties": {"$ref": "#/$defs/BrainSettings"},
             },
             "node_models": _node_models_schema(),
-            "root": {"$ref": "#/$defs/node"},
+            "root": {"description": "the main tree"},
             "subtrees": {
                 "type": "object",
                 "propertyNames": {"pattern": NAME},
-                "additionalProperties": {"$ref": "#/$defs/node"},
+                "description": "named trees, included with SubTree: {ID: name}",
             },
         },
         "required": ["root"],
         "additionalProperties": False,
+        "if": {"required": ["node_models"]},
+        "then": _trees_of("#/$defs/open_node"),
+        "else": _trees_of("#/$defs/node"),
         "$defs": defs,
     }

@@ -1,5 +1,5 @@
 """Every tree in trees/ validates against `mdrlbt schema` with a real JSON Schema validator;
-a misspelt kind or port does not."""
+a misspelt kind or port does not; custom kinds pass only in a file that declares node_models."""
 
 from __future__ import annotations
 
@@ -45,19 +45,36 @@ def test_every_tree_file_validates_against_the_schema(validator: Any, path: Path
 @pytest.mark.parametrize(
     "text",
     [
-        pytest.param(
-            "root:\n  Sequnce:\n    children: [AlwaysSuccess]\n",
-            marks=pytest.mark.xfail(
-                reason="the schema's custom-node branch accepts any unknown kind (for kinds"
-                " declared in node_models:); a strict variant needs $dynamicRef",
-                strict=True,
-            ),
-        ),
+        "root:\n  Sequnce:\n    children: [AlwaysSuccess]\n",
+        "root: AlwaysSucess\n",
+        "root: AlwaysSuccess\nsubtrees:\n  Side:\n    Inverter: {child: AlwaysFailur}\n",
         "root:\n  RetryUntilSuccessful:\n    num_atempts: 3\n    child: AlwaysSuccess\n",
         "mdrlbt: 1\nroot: AlwaysSuccess\nbrains:\n  b: {algorithm: ppo, hyperparameter: {}}\n",
         "roots: AlwaysSuccess\n",
     ],
 )
 def test_a_misspelt_name_does_not_validate(validator: Any, text: str) -> None:
-    print(text)
+    assert not validator.is_valid(YAML(typ="safe").load(io.StringIO(text)))
+
+
+WITH_MODELS = """\
+node_models:
+  WaveHand: {category: Action, ports: {speed: {direction: input}}}
+root:
+  Sequence:
+    children:
+      - WaveHand: {speed: 2}
+      - Inverter: {child: WaveHand}
+"""
+
+
+def test_custom_kinds_validate_where_node_models_declares_kinds(validator: Any) -> None:
+    data = YAML(typ="safe").load(io.StringIO(WITH_MODELS))
+    assert [error.message for error in validator.iter_errors(data)] == []
+    del data["node_models"]
+    assert not validator.is_valid(data)
+
+
+def test_known_kinds_keep_their_ports_beside_node_models(validator: Any) -> None:
+    text = WITH_MODELS.replace("{child: WaveHand}", "{child: WaveHand, num_atempts: 1}")
     assert not validator.is_valid(YAML(typ="safe").load(io.StringIO(text)))
