@@ -1,25 +1,30 @@
 """Training throughput: ``mdrlbt train`` of trees/exp1_bt_ppo.yaml against Stable-Baselines3
 PPO on the same fire_rescue_1 task, side by side, one run.
 
-    /work/venv/bin/python bench/bench_train.py            # 60k env-steps per side, 2 rounds
-    /work/venv/bin/python bench/bench_train.py --quick    # 16k env-steps, 1 round
+    python bench/bench_train.py            # 65,536 env-steps per side, 2 rounds
+    python bench/bench_train.py --quick    # 16,384 env-steps, 1 round
 
-Both sides train the same number of copies (32) with the same PPO sizes: 8192-step rollouts
-(256 per copy), 3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation
-normalization and one OpenBLAS thread. Torch threads: mdrlbt runs as ``mdrlbt train`` does
-(torch's default, one per core: it acts with numpy, so torch only runs in the updates, while
-the physics threads are idle); SB3 runs with 1 and with 2 torch threads and the faster of
-the two is the baseline of the ratios. mdrlbt runs the behavior tree
-(three ``Learn`` nodes; rays, target, self); SB3 runs the flat gym task through
-``mdrlbt.sim.sb3_vec_env`` (rays, self, tasks, targets: a larger observation, the same
-physics and ray casts). steps/s counts env-steps (control steps of all copies) per
-wall-clock second, collection and updates, from construction to the end of training,
-after an untimed warm-up of both; rounds alternate the sides and the median is printed.
+Every side trains 32 copies with the same PPO sizes: 8192-step rollouts (256 per copy),
+3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation normalization, one
+OpenBLAS thread. Sides:
 
-The physics and the ray casts (the same calls on both sides) bound what either can reach, so
-a third line measures that floor: the same 32 copies stepped with random move4 actions and
-observed as the tree observes them (rays, target, self), resets included, with no policy and
-no learning. ``floor / SB3`` is the most any trainer could gain over SB3 on this task.
+- mdrlbt: the behavior tree (three ``Learn`` nodes sharing a brain; rays, target, self), as
+  ``mdrlbt train`` runs it (torch's default threads, one per core: it acts with numpy, so
+  torch only runs in the updates, while the physics threads are idle);
+- SB3 on the gym env: ``make_vec_env("mdrlbt/FireRescue1-v0", n_envs=32)``, what an
+  SB3 user writes for a gymnasium task (a ``DummyVecEnv`` of single-copy envs);
+- SB3 on the batched VecEnv: ``mdrlbt.sim.sb3_vec_env.WorldVecEnv``, all 32 copies on one
+  ``mujoco.batch.Batch``, the fastest way we know to feed SB3 this task;
+- the simulation floor: the same 32 copies stepped with random move4 actions and observed
+  as the tree observes them (rays, target, self), resets included, with no policy and no
+  learning: what any trainer pays at least. ``floor / SB3`` bounds the ratio any trainer
+  could reach.
+
+Each SB3 side runs with 1 and with 2 torch threads and the faster counts. The flat SB3 task
+observes rays, self, tasks and targets (a larger observation, the same physics and ray
+casts). steps/s counts env-steps (control steps of all copies) per wall-clock second,
+collection and updates, from construction to the end of training, after an untimed warm-up;
+rounds alternate the order of the sides and the medians are printed.
 """
 
 from __future__ import annotations
@@ -29,10 +34,12 @@ import os
 import statistics
 import sys
 import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 # as the mdrlbt commands do (mdrlbt/commands/__init__.py): numpy's OpenBLAS threads spin
-# against MuJoCo's on two cores; set before numpy loads, for both sides alike
+# against MuJoCo's on two cores; set before numpy loads, for every side alike
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import torch  # noqa: E402
@@ -48,6 +55,7 @@ N_ENVS = 32
 ROLLOUT_PER_COPY = 256
 BATCH = 512
 EPOCHS = 3
+GYM_ID = "mdrlbt/FireRescue1-v0"
 
 
 def mdrlbt_round(steps: int, seed: int) -> float:
@@ -60,6 +68,52 @@ def mdrlbt_round(steps: int, seed: int) -> float:
         )  # fmt: skip
         result, seconds = timed(run)
     return result.steps / seconds
+
+
+def _sb3_round(make_env: Callable[[int], object], steps: int, seed: int) -> float:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    def run() -> PPO:
+        env = VecNormalize(make_env(seed), norm_reward=False)
+        model = PPO(
+            "MlpPolicy",
+            env,
+            n_steps=ROLLOUT_PER_COPY,
+            batch_size=BATCH,
+            n_epochs=EPOCHS,
+            learning_rate=3e-4,
+            ent_coef=5e-3,
+            policy_kwargs={"net_arch": [128, 128], "activation_fn": torch.nn.ReLU},
+            seed=seed,
+            device="cpu",
+        )
+        return model.learn(total_timesteps=steps)
+
+    model, seconds = timed(run)
+    return model.num_timesteps / seconds
+
+
+def _gym_vec_env(seed: int) -> object:
+    from stable_baselines3.common.env_util import make_vec_env
+
+    import mdrlbt.sim.envs  # noqa: F401  (registers the ids)
+
+    return make_vec_env(GYM_ID, n_envs=N_ENVS, seed=seed, env_kwargs={"render_mode": None})
+
+
+def _batched_vec_env(seed: int) -> object:
+    from mdrlbt.sim.sb3_vec_env import WorldVecEnv
+
+    return WorldVecEnv(N_ENVS, "fire_rescue_1", seed=seed)
+
+
+def sb3_gym_round(steps: int, seed: int) -> float:
+    return _sb3_round(_gym_vec_env, steps, seed)
+
+
+def sb3_batched_round(steps: int, seed: int) -> float:
+    return _sb3_round(_batched_vec_env, steps, seed)
 
 
 def floor_round(steps: int, seed: int) -> float:
@@ -84,30 +138,34 @@ def floor_round(steps: int, seed: int) -> float:
     return stepped / seconds
 
 
-def sb3_round(steps: int, seed: int) -> float:
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import VecNormalize
+@dataclass(frozen=True)
+class Side:
+    name: str
+    group: str
+    """Sides of one group are one implementation under different torch thread counts."""
+    measure: Callable[[int, int], float]
+    threads: int
 
-    from mdrlbt.sim.sb3_vec_env import WorldVecEnv
 
-    def run() -> PPO:
-        env = VecNormalize(WorldVecEnv(N_ENVS, "fire_rescue_1", seed=seed), norm_reward=False)
-        model = PPO(
-            "MlpPolicy",
-            env,
-            n_steps=ROLLOUT_PER_COPY,
-            batch_size=BATCH,
-            n_epochs=EPOCHS,
-            learning_rate=3e-4,
-            ent_coef=5e-3,
-            policy_kwargs={"net_arch": [128, 128], "activation_fn": torch.nn.ReLU},
-            seed=seed,
-            device="cpu",
-        )
-        return model.learn(total_timesteps=steps)
-
-    model, seconds = timed(run)
-    return model.num_timesteps / seconds
+def sides() -> list[Side]:
+    cores = torch.get_num_threads()
+    return [
+        Side(f"mdrlbt train (BT_ppo tree), {cores} torch threads", "mdrlbt", mdrlbt_round, cores),
+        *(
+            Side(
+                f"SB3 PPO, {label}, {threads} torch thread{'s' * (threads > 1)}",
+                group,
+                measure,
+                threads,
+            )  # fmt: skip
+            for group, label, measure in (
+                ("sb3_gym", "gym env", sb3_gym_round),
+                ("sb3_batched", "batched VecEnv", sb3_batched_round),
+            )
+            for threads in (1, 2)
+        ),
+        Side("simulation floor (no policy, no learning)", "floor", floor_round, 1),
+    ]
 
 
 def main() -> None:
@@ -118,36 +176,42 @@ def main() -> None:
     flags = parser.parse_args()
     steps = flags.steps or (16_384 if flags.quick else 65_536)
     rounds = flags.rounds or (1 if flags.quick else 2)
-    # untimed warm-up of both sides: the first optimizer loads torch._dynamo (seconds), and
-    # whichever side ran first would pay for it
+    every = sides()
+    # untimed warm-up: the first optimizer loads torch._dynamo (seconds), and whichever side
+    # ran first would pay for it
     mdrlbt_round(2048, 99)
-    sb3_round(2048, 99)
-    cores = torch.get_num_threads()
-    trainers = [
-        (f"mdrlbt train (BT_ppo tree), {cores} torch threads", mdrlbt_round, cores),
-        ("Stable-Baselines3 PPO, 1 torch thread", sb3_round, 1),
-        ("Stable-Baselines3 PPO, 2 torch threads", sb3_round, 2),
-    ]
-    floor = ("simulation floor (no learning)", floor_round, 1)
-    speeds: dict[str, list[float]] = {name: [] for name, _, _ in [*trainers, floor]}
+    sb3_batched_round(2048, 99)
+    load_before = os.getloadavg()[0]
+    speeds: dict[str, list[float]] = {side.name: [] for side in every}
     for round_index in range(rounds):
-        sides = [*(reversed(trainers) if round_index % 2 else trainers), floor]
-        for name, measure, threads in sides:
-            torch.set_num_threads(threads)
-            speeds[name].append(measure(steps, round_index))
-            console.print(f"round {round_index + 1}: {name}: {speeds[name][-1]:,.0f} env-steps/s")
-    base = max(statistics.median(speeds[name]) for name, _, _ in trainers[1:])
+        for side in reversed(every) if round_index % 2 else every:
+            torch.set_num_threads(side.threads)
+            speeds[side.name].append(side.measure(steps, round_index))
+            console.print(f"round {round_index + 1}: {side.name}: "
+                          f"{speeds[side.name][-1]:,.0f} env-steps/s")  # fmt: skip
+    median = {name: statistics.median(values) for name, values in speeds.items()}
+    best = {}
+    for side in every:
+        best[side.group] = max(best.get(side.group, 0.0), median[side.name])
     table = Table(title=f"Training fire_rescue_1, {N_ENVS} copies, {steps:,} env-steps per round")
-    for column in ("implementation", "env-steps/s (median)", "per round", "ratio vs SB3"):
-        table.add_column(column, justify="left" if column == "implementation" else "right")
-    for name, values in speeds.items():
-        median = statistics.median(values)
-        rounds_text = " ".join(f"{value:,.0f}" for value in values)
-        table.add_row(name, f"{median:,.0f}", rounds_text, f"{median / base:.2f}x")
+    columns = ("side", "env-steps/s (median)", "per round", "vs SB3 gym env", "vs SB3 batched")
+    for column in columns:
+        table.add_column(column, justify="left" if column == "side" else "right")
+    for side in every:
+        value = median[side.name]
+        rounds_text = " ".join(f"{v:,.0f}" for v in speeds[side.name])
+        table.add_row(
+            side.name,
+            f"{value:,.0f}",
+            rounds_text,
+            f"{value / best['sb3_gym']:.2f}x",
+            f"{value / best['sb3_batched']:.2f}x",
+        )
     console.print(table)
-    ceiling = statistics.median(speeds[floor[0]]) / base
-    console.print(f"ratios are against the faster SB3; floor / SB3 = {ceiling:.2f}x is the most")
-    console.print("any trainer could gain over it on this task")
+    console.print(
+        f"ratios are against each SB3 side's faster thread count; load average (1 min) "
+        f"{load_before:.2f} before, {os.getloadavg()[0]:.2f} after"
+    )
 
 
 if __name__ == "__main__":
