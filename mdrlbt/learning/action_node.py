@@ -23,27 +23,36 @@ from dataclasses import dataclass
 from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
+from mdrlbt.learning.node_types import REWARD_PORTS
 from mdrlbt.learning.runtime import CopyLearning, Goal, LearningNode, constant_ports
+from mdrlbt.rl.config import NodeRewards
 
 
 @dataclass(frozen=True, slots=True)
 class LearnSettings:
-    """A ``Learn`` node's constants, read from its ports once."""
+    """A ``Learn`` node's constants, read from its ports once; a reward constant the node
+    leaves out comes from its brain's ``rewards:``, else from the node type's default."""
 
     brain: str
+    success_reward: float
+    failure_reward: float
+    step_penalty: float
+    wall_penalty: float
+    violation_penalty: float
     goal: str = ""
     target: str = ""
     max_steps: int = 0
     """Decisions before the option gives up (0: no limit of its own)."""
-    success_reward: float = 1.0
-    failure_reward: float = -1.0
-    step_penalty: float = 0.0
-    wall_penalty: float = 0.0
-    violation_penalty: float = 0.0
 
     @classmethod
-    def from_ports(cls, node: ActionNode) -> LearnSettings:
+    def from_ports(
+        cls, node: ActionNode, brain_rewards: NodeRewards | None = None
+    ) -> LearnSettings:
         values = constant_ports(node, cls.__dataclass_fields__)
+        for name, _, default in REWARD_PORTS:
+            if values.get(name) is None:
+                shared = None if brain_rewards is None else getattr(brain_rewards, name)
+                values[name] = default if shared is None else shared
         return cls(**values)
 
 
@@ -59,13 +68,13 @@ class Learn(LearningNode, ActionNode):
         self.decisions = 0
 
     def attach(self, learning: CopyLearning) -> None:
-        settings = self.settings
-        brain = learning.runtime.brain(settings.brain, self)
+        brain = learning.runtime.brain(self.settings.brain, self)
         if brain.kind is not BrainKind.ACTION:
             raise ValueError(
-                f"{self.label}: brain {settings.brain!r} has no actions (it drives learning "
-                "composite nodes); give a Learn node a brain with 'actions:'"
+                f"{self.label}: brain {self.settings.brain!r} has no actions (it drives "
+                "learning composite nodes); give a Learn node a brain with 'actions:'"
             )
+        self.settings = settings = LearnSettings.from_ports(self, brain.settings.rewards)
         rewards = StepRewards(
             settings.step_penalty, settings.wall_penalty, settings.violation_penalty
         )

@@ -19,6 +19,16 @@ LEARNING_MODES = ("step", "order")
 
 _BRAIN = PortSpec("brain", str, description="Name of the brain (policy) this node uses.")
 
+REWARD_PORTS = (
+    ("success_reward", "Reward on success", 1.0),
+    ("failure_reward", "Reward on failure", -1.0),
+    ("step_penalty", "Reward added every step", 0.0),
+    ("wall_penalty", "Reward on a wall contact", 0.0),
+    ("violation_penalty", "Reward on a broken rule", 0.0),
+)
+"""A ``Learn`` node's reward constants: port name, description, default. A port left out
+takes the brain's ``rewards:`` value, else this default."""
+
 LEARN = NodeType(
     "Learn",
     Category.ACTION,
@@ -40,11 +50,16 @@ LEARN = NodeType(
             "(e.g. 'extinguisher'); unused otherwise.",
         ),
         PortSpec("max_steps", int, default=0, description="Step limit; 0: none."),
-        PortSpec("success_reward", float, default=1.0, description="Reward on success."),
-        PortSpec("failure_reward", float, default=-1.0, description="Reward on failure."),
-        PortSpec("step_penalty", float, default=0.0, description="Reward added every step."),
-        PortSpec("wall_penalty", float, default=0.0, description="Reward on a wall contact."),
-        PortSpec("violation_penalty", float, default=0.0, description="Reward on a broken rule."),
+        *(
+            PortSpec(
+                name,
+                float,
+                default=None,
+                description=f"{text} (default: the brain's "
+                f"'rewards: {{{name}: ...}}', else {default})",
+            )
+            for name, text, default in REWARD_PORTS
+        ),
     ),
     0,
     0,

@@ -87,6 +87,18 @@ class RewardSignals(Strict):
     rnd: RNDSettings | None = None
 
 
+class NodeRewards(Strict):
+    """Not an ML-Agents key: defaults for the reward constants of the ``Learn`` nodes that
+    use the brain (``success_reward``, ...); a node's own attribute wins over these, and
+    these win over the node type's defaults."""
+
+    success_reward: float | None = None
+    failure_reward: float | None = None
+    step_penalty: float | None = None
+    wall_penalty: float | None = None
+    violation_penalty: float | None = None
+
+
 class BrainSettings(Strict):
     """One brain of a tree file: ``brains: {NAME: BrainSettings}``.
 
@@ -101,6 +113,7 @@ class BrainSettings(Strict):
     hyperparameters: dict[str, object] = Field(default_factory=dict)
     network_settings: NetworkSettings = NetworkSettings()
     reward_signals: RewardSignals = RewardSignals()
+    rewards: NodeRewards = NodeRewards()
     time_horizon: Annotated[int, Field(gt=0)] = 64
     """Accepted for ML-Agents compatibility. PPO here cuts every slot's trajectory where the
     buffer ends and bootstraps it from V(s'), so no separate horizon is needed."""

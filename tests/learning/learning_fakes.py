@@ -228,7 +228,7 @@ class PointGoal:
 
 
 def settings(algorithm: str = "ppo", **hyper: Any) -> BrainSettings:
-    extra = {k: hyper.pop(k) for k in ("frozen", "init_from") if k in hyper}
+    extra = {k: hyper.pop(k) for k in ("frozen", "init_from", "rewards") if k in hyper}
     network = hyper.pop("network_settings", {"hidden_units": 32, "num_layers": 2})
     gamma = hyper.pop("gamma", 0.99)
     return BrainSettings.model_validate(

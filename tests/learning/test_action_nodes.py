@@ -156,3 +156,23 @@ def test_success_adds_the_bonus_to_a_terminal_transition() -> None:
     assert learner.column("terminated").tolist() == [False, True]
     assert learner.column("rewards").tolist() == [-0.5, 1.5]
     assert run.runtime.ledger.tolist() == [0.0]  # cleared by the reset
+
+
+def test_reward_constants_come_from_the_node_then_the_brain_then_the_defaults() -> None:
+    world = PointWorld(1, seed=4, speed=0.01)
+    shared = {"success_reward": 3.0, "step_penalty": -0.25, "failure_reward": -2.0}
+    brain = settings("ppo", buffer_size=512, batch_size=128, rewards=shared)
+    spec = Spec(Learn, {"brain": "nav", "goal": "reach", "target": "point", "step_penalty": -0.5})
+    run = session(
+        world,
+        spec,
+        {"nav": (brain, BrainKind.ACTION, MOVE4)},
+        {"nav": ArrayObserver(world.obs)},
+        goal=lambda predicate, target, copy: ReachedAfter(world, 2.0),
+        learners=recording(),
+    )
+    results = [run.runner.step() for _ in range(3)]
+    assert results[2] is not None and results[2].succeeded.tolist() == [True]
+    assert run.brains["nav"].learner.column("rewards").tolist() == [-0.5, 2.5]
+    node = next(n for n in run.trees[0].nodes if isinstance(n, Learn))
+    assert (node.settings.failure_reward, node.settings.wall_penalty) == (-2.0, 0.0)
