@@ -10,11 +10,12 @@
 # Finished rows are kept: running the command again resumes where it stopped.
 #
 # Budgets. The paper trained 10^6 to 10^8 steps per row on a GPU machine. These budgets are
-# for a 2-core CPU machine (training runs at about 300-1000 control steps per second, SAC
-# slower): the whole table, 15 trained rows and 1000 evaluation episodes each, takes about
-# 4-5 hours. They keep the paper's ratios only roughly (the option models train for less, as
-# in the paper; experiments 2 and 3 get more). Scale them all with --budget-scale; evaluate
-# as the paper did with --episodes 32000 (about an hour per row here).
+# for a 2-core CPU machine and keep the paper's ratios only roughly (the option models train
+# for less, as in the paper; experiments 2 and 3 get more). Measured here: PPO rows train at
+# about 8,000 control steps per second, SAC rows at about 1,000-1,500, and evaluating 32000
+# episodes takes 1.5-9 minutes a row (longer while no episode finishes early), so with
+# --episodes 32000 evaluation dominates: the whole table takes about two hours. Scale every
+# budget with --budget-scale.
 mdrlbt_experiment: 1
 name: MDRL-BT Table 1
 defaults:
