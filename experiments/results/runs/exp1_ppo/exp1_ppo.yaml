@@ -1,0 +1,21 @@
+# Experiment 1 of the MDRL-BT paper, model PPO (Table 1): the flat baseline, one learning
+# action node over the whole task (save the victim, put out the fire, catch the criminal in
+# any order). Its goal `complete` holds when every task of the episode is done.
+mdrlbt: 1
+name: exp1-ppo
+scenario: fire_rescue_1
+brains:
+  agent:
+    algorithm: ppo
+    observations: [rays, self, tasks, targets]
+    actions: move4
+    hyperparameters:
+      batch_size: 512
+      buffer_size: 8192
+      learning_rate: 3.0e-4
+      num_epoch: 3
+    network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    max_steps: 10000000
+root:
+  Learn: {name: rescue, brain: agent, goal: complete, success_reward: 1.0,
+          step_penalty: -0.001, wall_penalty: -0.05}

@@ -1,0 +1,21 @@
+# Experiment 2 of the MDRL-BT paper, model PPO (Table 1): the flat baseline on fire_rescue_2,
+# one learning action node over the whole task: fetch the extinguisher, then save the victim,
+# put out the fire and catch the criminal in the scenario's stage order. Goal `complete`.
+mdrlbt: 1
+name: exp2-ppo
+scenario: fire_rescue_2
+brains:
+  agent:
+    algorithm: ppo
+    observations: [rays, self, tasks, targets]
+    actions: move4
+    hyperparameters:
+      batch_size: 512
+      buffer_size: 8192
+      learning_rate: 3.0e-4
+      num_epoch: 3
+    network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    max_steps: 30000000
+root:
+  Learn: {name: rescue, brain: agent, goal: complete, success_reward: 1.0,
+          step_penalty: -0.001, wall_penalty: -0.05, violation_penalty: -0.1}

@@ -1,0 +1,23 @@
+# Experiment 3 of the MDRL-BT paper, model "other" (Table 1): the flat PPO baseline on
+# fire_rescue_3, one learning action node over the whole task (victims and fires, then the
+# criminal, then the door; absent objects, extinguisher compatibility and rule penalties
+# included). Goal `complete`. The paper reports no score: it never scored positive.
+mdrlbt: 1
+name: exp3-ppo
+scenario: fire_rescue_3
+brains:
+  agent:
+    algorithm: ppo
+    observations: [rays, self, tasks, targets]
+    actions: move4
+    hyperparameters:
+      batch_size: 1024
+      buffer_size: 16384
+      learning_rate: 3.0e-4
+      num_epoch: 3
+    network_settings: {hidden_units: 256, num_layers: 2, normalize: true}
+    reward_signals: {extrinsic: {gamma: 0.995}}
+    max_steps: 100000000
+root:
+  Learn: {name: mission, brain: agent, goal: complete, success_reward: 1.0,
+          step_penalty: -0.0005, wall_penalty: -0.05, violation_penalty: -0.1}
