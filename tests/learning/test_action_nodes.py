@@ -140,32 +140,12 @@ class ReachedAfter:
         return False
 
 
-def test_success_adds_the_bonus_to_a_terminal_transition() -> None:
+def run_until_reached_after_two_seconds(tree: Spec, brain=NAVIGATOR):  # noqa: ANN001, ANN201
+    """One copy whose goal holds after 2 s, stepped until its option ends with SUCCESS."""
     world = PointWorld(1, seed=4, speed=0.01)
     run = session(
         world,
-        learn(success_reward=2.0, step_penalty=-0.5),
-        {"nav": (NAVIGATOR, BrainKind.ACTION, MOVE4)},
-        {"nav": ArrayObserver(world.obs)},
-        goal=lambda predicate, target, copy: ReachedAfter(world, 2.0),
-        learners=recording(),
-    )
-    results = [run.runner.step() for _ in range(3)]
-    assert results[2] is not None and results[2].succeeded.tolist() == [True]
-    learner = run.brains["nav"].learner
-    assert learner.column("terminated").tolist() == [False, True]
-    assert learner.column("rewards").tolist() == [-0.5, 1.5]
-    assert run.runtime.ledger.tolist() == [0.0]  # cleared by the reset
-
-
-def test_reward_constants_come_from_the_node_then_the_brain_then_the_defaults() -> None:
-    world = PointWorld(1, seed=4, speed=0.01)
-    shared = {"success_reward": 3.0, "step_penalty": -0.25, "failure_reward": -2.0}
-    brain = settings("ppo", buffer_size=512, batch_size=128, rewards=shared)
-    spec = Spec(Learn, {"brain": "nav", "goal": "reach", "target": "point", "step_penalty": -0.5})
-    run = session(
-        world,
-        spec,
+        tree,
         {"nav": (brain, BrainKind.ACTION, MOVE4)},
         {"nav": ArrayObserver(world.obs)},
         goal=lambda predicate, target, copy: ReachedAfter(world, 2.0),
@@ -173,6 +153,22 @@ def test_reward_constants_come_from_the_node_then_the_brain_then_the_defaults() 
     )
     results = [run.runner.step() for _ in range(3)]
     assert results[2] is not None and results[2].succeeded.tolist() == [True]
+    return run
+
+
+def test_success_adds_the_bonus_to_a_terminal_transition() -> None:
+    run = run_until_reached_after_two_seconds(learn(success_reward=2.0, step_penalty=-0.5))
+    learner = run.brains["nav"].learner
+    assert learner.column("terminated").tolist() == [False, True]
+    assert learner.column("rewards").tolist() == [-0.5, 1.5]
+    assert run.runtime.ledger.tolist() == [0.0]  # cleared by the reset
+
+
+def test_reward_constants_come_from_the_node_then_the_brain_then_the_defaults() -> None:
+    shared = {"success_reward": 3.0, "step_penalty": -0.25, "failure_reward": -2.0}
+    brain = settings("ppo", buffer_size=512, batch_size=128, rewards=shared)
+    spec = Spec(Learn, {"brain": "nav", "goal": "reach", "target": "point", "step_penalty": -0.5})
+    run = run_until_reached_after_two_seconds(spec, brain)
     assert run.brains["nav"].learner.column("rewards").tolist() == [-0.5, 2.5]
     node = next(n for n in run.trees[0].nodes if isinstance(n, Learn))
     assert (node.settings.failure_reward, node.settings.wall_penalty) == (-2.0, 0.0)
