@@ -104,13 +104,15 @@ def validate(
     """Check tree files: print every problem as file:line:col; exit 2 if any is an error."""
     from mdrlbt.dsl.loader import has_errors
 
-    found = [d for path in files for d in _file_diagnostics(str(path))]
+    # a file is ok only if nothing it reads (its includes, its scenario's files) has an error
+    per_file = [_file_diagnostics(str(path)) for path in files]
+    found = [d for diagnostics in per_file for d in diagnostics]
     if output is OutputFormat.JSON:
         typer.echo(json.dumps([d.as_json() for d in found], indent=2))
     else:
-        _print_diagnostics(found, err=False)
-        for path in files:
-            if not has_errors([d for d in found if d.pos.file == str(path)]):
+        for path, diagnostics in zip(files, per_file, strict=True):
+            _print_diagnostics(diagnostics, err=False)
+            if not has_errors(diagnostics):
                 typer.echo(f"{path}: ok")
     if has_errors(found):
         raise typer.Exit(EXIT_INVALID)

@@ -266,10 +266,11 @@ def prepare(path: str, envs: int, seed: int, deterministic: bool = True) -> Prep
         return _prepare_run_directory(path, envs, seed, deterministic)
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
+    from mdrlbt.sim.tree_checks import scenario_task_file
     from mdrlbt.sim.world import World
 
     doc, blueprint = load_plain_tree(path)
-    world = World(doc.scenario, envs, seed=seed)
+    world = World(scenario_task_file(doc), envs, seed=seed)
     actions = np.zeros(envs, dtype=np.int64)
     navigator = Navigator(world, actions)
     contexts = [TreeContext(world, i, navigator) for i in range(envs)]

@@ -1,4 +1,5 @@
-"""Reading a tree file's text safely: every way a file can be unreadable becomes a diagnostic.
+"""Reading a tree file's (or a scenario file's) text safely: every way a file can be
+unreadable becomes a diagnostic.
 
 A tree file is UTF-8 text. Anything else (a directory, a device, a binary file, a file of
 more than ``MAX_FILE_BYTES``, bytes that are not UTF-8) is refused before any parser sees it, so a
@@ -64,14 +65,29 @@ def _pos_after(path: str, good_prefix: bytes) -> SourcePos:
     return SourceText(path, prefix).pos_at(len(prefix))
 
 
-def decode_source(path: str, data: bytes) -> SourceText:
+@dataclass(frozen=True, slots=True)
+class FileKind:
+    """How hints name the files being read: ``TREE_FILES``, a scenario's task or scene."""
+
+    singular: str
+    plural: str
+    suffixes: str
+    expected: str
+
+
+TREE_FILES = FileKind(
+    "a tree file", "tree files", ".yaml, .yml or .xml", "a .yaml, .yml or .xml file"
+)
+
+
+def decode_source(path: str, data: bytes, kind: FileKind = TREE_FILES) -> SourceText:
     """Decode ``data`` as UTF-8 (a leading byte-order mark is dropped) or raise."""
     if b"\x00" in data:
         pos = _pos_after(path, data[: data.index(b"\x00")])
         _fail(
             pos,
             "binary file: it contains a NUL byte",
-            "tree files are UTF-8 text (.yaml, .yml or .xml)",
+            f"{kind.plural} are UTF-8 text ({kind.suffixes})",
             "source.binary",
         )
     try:
@@ -88,7 +104,7 @@ def decode_source(path: str, data: bytes) -> SourceText:
     return SourceText(path, text)
 
 
-def read_source(path: str) -> SourceText:
+def read_source(path: str, kind: FileKind = TREE_FILES) -> SourceText:
     """Read and decode the file at ``path``; raise ``DiagnosticError`` if it cannot be used."""
     try:
         info = os.stat(path)
@@ -100,15 +116,18 @@ def read_source(path: str) -> SourceText:
         )
     if stat.S_ISDIR(info.st_mode):
         _fail(
-            path, "is a directory, not a tree file", "give a .yaml, .yml or .xml file", "source.dir"
+            path,
+            f"is a directory, not {kind.singular}",
+            f"give {kind.expected}",
+            "source.dir",
         )
     if not stat.S_ISREG(info.st_mode):
-        _fail(path, "not a regular file", "give a .yaml, .yml or .xml file", "source.special")
+        _fail(path, "not a regular file", f"give {kind.expected}", "source.special")
     if info.st_size > MAX_FILE_BYTES:
         _fail(
             path,
             f"file too large: {info.st_size} bytes",
-            f"tree files are limited to {MAX_FILE_BYTES} bytes",
+            f"{kind.plural} are limited to {MAX_FILE_BYTES} bytes",
             "source.size",
         )
     try:
@@ -122,7 +141,7 @@ def read_source(path: str) -> SourceText:
         _fail(
             path,
             "file too large: more than the limit",
-            f"tree files are limited to {MAX_FILE_BYTES} bytes",
+            f"{kind.plural} are limited to {MAX_FILE_BYTES} bytes",
             "source.size",
         )
-    return decode_source(path, data)
+    return decode_source(path, data, kind)

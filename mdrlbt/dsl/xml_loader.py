@@ -51,6 +51,9 @@ from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainReader
 from mdrlbt.dsl.xml_node_models import read_node_models
 from mdrlbt.dsl.xml_reader import XElement, nested_comments, parse_xml
 
+INSIDE_FILE_PROBLEMS = frozenset({"source.binary", "source.encoding"})
+"""Problems of an included file found at a place inside it (the others concern the file
+as a whole and are reported at the ``<include>``)."""
 ROOT_ATTRIBUTES = ("BTCPP_format", "main_tree_to_execute", "mdrlbt", "name", "scenario")
 ROOT_ELEMENTS = ("BehaviorTree", "include", "TreeNodesModel", "Brains")
 WRAPPER_ELEMENTS = ("Action", "Condition", "Control", "Decorator")
@@ -226,6 +229,14 @@ class _XmlLoader:
             included = read_source(shown)
         except DiagnosticError as error:
             for problem in error.diagnostics:
+                if problem.code in INSIDE_FILE_PROBLEMS:  # at its place in the included file
+                    self.error(
+                        problem.pos,
+                        problem.message,
+                        f"{problem.hint}; included at {path_attr.pos}",
+                        problem.code,
+                    )
+                    continue
                 self.error(
                     path_attr.pos,
                     f"cannot include '{path}': {problem.message}",

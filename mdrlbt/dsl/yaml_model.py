@@ -18,9 +18,13 @@ from typing import Any, TypeVar
 from pydantic import BaseModel, ValidationError
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
-from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.error import YAMLError
+from ruamel.yaml.events import AliasEvent
+from ruamel.yaml.reader import ReaderError
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.source import FileKind, SourceText, read_source
+from mdrlbt.dsl.yaml_parse import c_events, has_c_parser, pure_events
 
 Loc = tuple[str | int, ...]
 Model = TypeVar("Model", bound=BaseModel)
@@ -89,25 +93,51 @@ def load_yaml_model(
         raise DiagnosticError(by_place(_schema_problems(error, root, file, kind))) from None
 
 
+def _yaml_problem(file: str, source: SourceText, error: YAMLError) -> Diagnostic:
+    """A parse error at its place: a marked error's mark, a reader error's offset."""
+    mark = getattr(error, "problem_mark", None) or getattr(error, "context_mark", None)
+    if mark is not None:
+        pos = SourcePos(file, mark.line + 1, mark.column + 1)
+    else:
+        pos = source.pos_at(int(getattr(error, "position", 0) or 0))
+    if isinstance(error, ReaderError):
+        problem = f"character U+{error.character:04X} is not allowed"
+    else:
+        problem = getattr(error, "problem", None) or getattr(error, "context", None) or ""
+        problem = str(problem).strip() or "invalid YAML"
+    return Diagnostic(pos, f"invalid YAML: {problem}", code="yaml")
+
+
+def _alias_problem(file: str, text: str, kind: YamlFileKind) -> Diagnostic | None:
+    """The first alias (``*name``): refused, as in tree files, so that no alias bomb can
+    make a few lines expand into gigabytes."""
+    events = c_events(text) if has_c_parser() else pure_events(text)
+    for event in events:
+        if isinstance(event, AliasEvent):
+            mark = event.start_mark
+            return Diagnostic(
+                SourcePos(file, mark.line + 1, mark.column + 1),
+                "YAML aliases (*name) are not allowed",
+                f"write the value out in full: {kind.name} files hold plain values",
+                f"{kind.name}-yaml-alias",
+            )
+    return None
+
+
 def _read_mapping(path: Path, kind: YamlFileKind) -> CommentedMap:
     file = str(path)
+    files = FileKind(f"a {kind.name} file", f"{kind.name} files", ".yaml", "a .yaml file")
+    source = read_source(file, files)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        reason = getattr(error, "strerror", None) or str(error)
-        message = f"cannot read {kind.name} file: {reason}"
-        raise DiagnosticError(
-            [Diagnostic(SourcePos(file, 1, 1), message, code=f"{kind.name}-io")]
-        ) from None
-    try:
-        root = YAML(typ="rt").load(text)
-    except MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
-        problem = (error.problem or error.context or "invalid YAML").strip()
-        raise DiagnosticError(
-            [Diagnostic(SourcePos(file, line, column), f"invalid YAML: {problem}", code="yaml")]
-        ) from None
+        root = YAML(typ="rt").load(source.text)  # aliases stay shared references here
+        alias = _alias_problem(file, source.text, kind)
+    except YAMLError as error:
+        raise DiagnosticError([_yaml_problem(file, source, error)]) from None
+    except RecursionError:
+        message = "invalid YAML: nested too deeply"
+        raise DiagnosticError([Diagnostic(SourcePos(file, 1, 1), message, code="yaml")]) from None
+    if alias is not None:
+        raise DiagnosticError([alias])
     if not isinstance(root, CommentedMap):
         message = f"a {kind.name} file must be a mapping of keys to values"
         raise DiagnosticError(

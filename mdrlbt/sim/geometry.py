@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
+_CORNER_SIGNS = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,15 @@ class Walls:
         np.maximum(local_x, 0.0, out=local_x)
         np.maximum(local_y, 0.0, out=local_y)
         return np.hypot(local_x, local_y)
+
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """The lower-left and upper-right corners (2,) of the box holding every wall."""
+        corners = self.half[:, None, :] * _CORNER_SIGNS
+        x = self.centre[:, None, 0] + corners[..., 0] * self.cos[:, None]
+        x -= corners[..., 1] * self.sin[:, None]
+        y = self.centre[:, None, 1] + corners[..., 0] * self.sin[:, None]
+        y += corners[..., 1] * self.cos[:, None]
+        return np.array([x.min(), y.min()]), np.array([x.max(), y.max()])
 
     def clear_of(self, points: FloatArray, radius: FloatArray | float) -> npt.NDArray[np.bool_]:
         """Whether a circle of ``radius`` at each point (..., 2) overlaps no wall: (...)."""

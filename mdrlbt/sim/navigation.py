@@ -1,10 +1,10 @@
 """Shortest paths over an arena's walls: an occupancy grid and a next-hop table.
 
-The arena (the bounding box of its wall boxes) is cut into square cells; a cell is free when
-its centre is farther than the agent's radius plus a margin from every wall, i.e. the walls
-are inflated by the agent's footprint (configuration space). Moves go to the 8 neighbours
-(cost 1, or sqrt 2 diagonally; a diagonal move needs both orthogonal neighbours free, so
-paths never cut a wall's corner).
+The arena (the bounding box of its wall boxes and of the placement region) is cut into
+square cells; a cell is free when its centre is farther than the agent's radius plus a
+margin from every wall, i.e. the walls are inflated by the agent's footprint (configuration
+space). Moves go to the 8 neighbours (cost 1, or sqrt 2 diagonally; a diagonal move needs
+both orthogonal neighbours free, so paths never cut a wall's corner).
 
 ``NavGrid`` holds the all-pairs tables ``distance[target, cell]`` and
 ``next_cell[target, cell]``. A target's row is computed the first time it is asked for,
@@ -29,7 +29,6 @@ UNREACHABLE = -1
 DEFAULT_CELL = 0.5
 DEFAULT_MARGIN = 0.15
 """Metres kept between the agent's rim and a wall at a free cell's centre."""
-_CORNER_SIGNS = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], dtype=np.float64)
 _MOVES = tuple(
     (dy, dx, math.sqrt(2.0) if dy and dx else 1.0)
     for dy in (-1, 0, 1)
@@ -161,16 +160,21 @@ class NavGrid:
 
 
 def build_grid(
-    walls: Walls, radius: float, cell: float = DEFAULT_CELL, margin: float = DEFAULT_MARGIN
+    walls: Walls,
+    radius: float,
+    cell: float = DEFAULT_CELL,
+    margin: float = DEFAULT_MARGIN,
+    region: tuple[FloatArray, FloatArray] | None = None,
 ) -> NavGrid:
-    """The grid over the walls' bounding box for an agent of ``radius``."""
-    local = walls.half[:, None, :] * _CORNER_SIGNS
-    world_x = walls.centre[:, None, 0] + local[..., 0] * walls.cos[:, None]
-    world_x -= local[..., 1] * walls.sin[:, None]
-    world_y = walls.centre[:, None, 1] + local[..., 0] * walls.sin[:, None]
-    world_y += local[..., 1] * walls.cos[:, None]
-    low = np.array([world_x.min(), world_y.min()])
-    high = np.array([world_x.max(), world_y.max()])
+    """The grid for an agent of ``radius`` over the box holding the walls and ``region``
+    (the placement region's corners: the whole arena of a scene without walls)."""
+    boxes = [walls.bounds()] if walls.count else []
+    if region is not None:
+        boxes.append((np.asarray(region[0], dtype=float), np.asarray(region[1], dtype=float)))
+    if not boxes:
+        raise ValueError("a navigation grid needs walls or a region to cover")
+    low = np.min([box[0] for box in boxes], axis=0)
+    high = np.max([box[1] for box in boxes], axis=0)
     cols = int(math.ceil((high[0] - low[0]) / cell))
     rows = int(math.ceil((high[1] - low[1]) / cell))
     ys, xs = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")

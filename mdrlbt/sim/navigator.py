@@ -46,7 +46,12 @@ def grid_for(world: World) -> NavGrid:
     key = (str(world.task.path), float(world.config.agent.radius))
     grid = _GRIDS.get(key)
     if grid is None:
-        grid = _GRIDS[key] = build_grid(world.scene.walls, world.config.agent.radius)
+        placement = world.config.placement
+        region = (
+            np.array([placement.x[0], placement.y[0]]),
+            np.array([placement.x[1], placement.y[1]]),
+        )
+        grid = _GRIDS[key] = build_grid(world.scene.walls, world.config.agent.radius, region=region)
         grid.ensure(np.flatnonzero(grid.free))
     return grid
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.yaml_model import did_you_mean
 from mdrlbt.sim.task_config import TaskConfig
 from mdrlbt.sim.task_loader import OBSERVATION_GROUPS, load_task
 
@@ -41,20 +42,46 @@ def scenario_names() -> list[str]:
     return sorted(p.parent.name for p in SCENARIOS_DIR.glob("*/task.yaml"))
 
 
-def find_task_file(scenario: str | Path) -> Path | None:
-    """The task.yaml of a scenario name (``fire_rescue_1``), a folder or a task file."""
+def is_scenario_path(scenario: str | Path) -> bool:
+    """Whether ``scenario`` is a path (it holds a ``/`` or starts with ``.``) rather than the
+    name of a built-in scenario: a folder ``./fire_rescue_1/`` in the working directory never
+    stands in for the built-in ``fire_rescue_1``."""
+    text = str(scenario)
+    return "/" in text or text.startswith(".")
+
+
+def find_task_file(scenario: str | Path, base: str | Path | None = None) -> Path | None:
+    """The task.yaml of a built-in scenario's name (``fire_rescue_1``), or of a path to a
+    scenario folder or a task file; a relative path is read from ``base`` (the folder of
+    the tree file naming it), or from the working directory without one."""
+    if not is_scenario_path(scenario):
+        named = SCENARIOS_DIR / str(scenario) / "task.yaml"
+        return named if named.is_file() else None
     given = Path(scenario)
+    if base is not None and not given.is_absolute():
+        given = Path(base) / given
     if given.is_file():
         return given
     if (given / "task.yaml").is_file():
         return given / "task.yaml"
-    named = SCENARIOS_DIR / str(scenario) / "task.yaml"
-    return named if named.is_file() else None
+    return None
 
 
-def task_path(scenario: str | Path) -> Path:
+def unknown_scenario_hint(scenario: str | Path, base: str | Path | None = None) -> str:
+    """What a user who named a scenario that is not there should know."""
+    if not is_scenario_path(scenario):
+        return did_you_mean(str(scenario), scenario_names())
+    given = Path(scenario)
+    where = Path(base) / given if base is not None and not given.is_absolute() else given
+    return (
+        f"no folder with a task.yaml (nor a task file) at {where}; a relative path is read "
+        "from the tree file's folder; built-in scenarios: " + ", ".join(scenario_names())
+    )
+
+
+def task_path(scenario: str | Path, base: str | Path | None = None) -> Path:
     """``find_task_file``, or ``DiagnosticError`` listing the valid scenario names."""
-    found = find_task_file(scenario)
+    found = find_task_file(scenario, base)
     if found is not None:
         return found
     raise DiagnosticError(
@@ -62,7 +89,7 @@ def task_path(scenario: str | Path) -> Path:
             Diagnostic(
                 SourcePos(str(scenario), 1, 1),
                 f"unknown scenario {str(scenario)!r}",
-                "valid: " + ", ".join(scenario_names()),
+                unknown_scenario_hint(scenario, base),
                 code="scenario",
             )
         ]
@@ -94,6 +121,6 @@ class NameTable:
         )
 
 
-def name_table(scenario: str | Path) -> NameTable:
-    """The names of a scenario; ``DiagnosticError`` if it is unknown or its task file is bad."""
-    return NameTable.of(load_task(task_path(scenario)).config)
+def name_table(task_file: Path) -> NameTable:
+    """The names of the scenario of ``task_file``; ``DiagnosticError`` if it is bad."""
+    return NameTable.of(load_task(task_file).config)

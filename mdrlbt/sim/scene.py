@@ -20,6 +20,7 @@ import numpy.typing as npt
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.yaml_model import did_you_mean
 from mdrlbt.sim.geometry import Walls, yaw_of_quaternion
+from mdrlbt.sim.scene_file import scene_path, scene_text_problems, timestep_problem
 from mdrlbt.sim.task_loader import WALL_TAG, LoadedTask
 
 WALL_GROUP = 1
@@ -193,10 +194,45 @@ def _ray_tags(loaded: LoadedTask, model: mujoco.MjModel, object_bodies: list[int
     return geom_tag
 
 
+def _placement_problems(loaded: LoadedTask, walls: Walls) -> list[Diagnostic]:
+    """The placement region must lie inside the arena (the walls' bounding box), where
+    navigation and the scene's walls are; a scene without walls has no bounds to check."""
+    if walls.count == 0:
+        return []
+    low, high = walls.bounds()
+    placement, found = loaded.config.placement, []
+    for axis, (given, lowest, highest) in enumerate(
+        ((placement.x, low[0], high[0]), (placement.y, low[1], high[1]))
+    ):
+        name = "xy"[axis]
+        if given[0] < lowest - BOUNDS_SLACK or given[1] > highest + BOUNDS_SLACK:
+            found.append(
+                Diagnostic(
+                    loaded.pos(("placement", name)),
+                    f"placement.{name}: [{given[0]:g}, {given[1]:g}] reaches outside the arena "
+                    f"of {loaded.config.scene} ({name} from {lowest:g} to {highest:g})",
+                    "keep the region inside the walls",
+                    code="placement-arena",
+                )
+            )
+    return found
+
+
+BOUNDS_SLACK = 1e-6
+"""Metres a placement region may pass the walls' bounds by (rounding of the wall boxes)."""
+
+
 def build_scene(loaded: LoadedTask) -> Scene:
     """Compile ``loaded``'s scene and check it against the task file."""
-    model = compile_scene_file(str(loaded.directory / loaded.config.scene))
+    text_problems = scene_text_problems(loaded)
+    if text_problems:
+        raise DiagnosticError(text_problems)
+    path = str(scene_path(loaded))
+    model = compile_scene_file(path)
     problems: list[Diagnostic] = []
+    timestep = timestep_problem(float(model.opt.timestep), SourcePos(path, 1, 1))
+    if timestep is not None:
+        problems.append(timestep)
     agent_body, agent_qpos, agent_dof = _agent_indices(loaded, model, problems)
     thrust = _actuator(loaded, model, "thrust", problems)
     turn = _actuator(loaded, model, "turn", problems)
@@ -204,6 +240,10 @@ def build_scene(loaded: LoadedTask) -> Scene:
     if problems:
         raise DiagnosticError(problems)
     walls = _wall_geoms(model)
+    boxes = _walls(model, walls)
+    outside = _placement_problems(loaded, boxes)
+    if outside:
+        raise DiagnosticError(outside)
     return Scene(
         model=model,
         agent_body=agent_body,
@@ -214,7 +254,7 @@ def build_scene(loaded: LoadedTask) -> Scene:
         object_mocap=np.array([model.body_mocapid[b] for b in bodies], dtype=np.intp),
         object_home=np.array([model.body_pos[b] for b in bodies], dtype=np.float64),
         geom_ray_tag=_ray_tags(loaded, model, bodies),
-        walls=_walls(model, walls),
+        walls=boxes,
         wall_geoms=walls,
         decision_seconds=float(model.opt.timestep) * loaded.config.substeps,
     )

@@ -20,7 +20,9 @@ Interval = Annotated[list[float], Field(min_length=2, max_length=2)]
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # inf and nan are refused everywhere: an infinite time limit or radius never ends an
+    # episode, and nan compares false with every bound
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class AgentSpec(Strict):

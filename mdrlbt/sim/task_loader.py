@@ -116,6 +116,32 @@ def _reference_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
     return found
 
 
+def _placement_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
+    """Every randomly placed footprint (the agent's and each random object's) must fit in
+    the placement region, or no position can ever be drawn for it."""
+    config, found = loaded.config, []
+    footprints = [("the agent", config.agent.radius)] + [
+        (f"object {name!r}", spec.radius)
+        for name, spec in config.objects.items()
+        if spec.placement == "random"
+    ]
+    widest_name, widest = max(footprints, key=lambda item: item[1])
+    for axis in ("x", "y"):
+        low, high = getattr(config.placement, axis)
+        if high - low > 2 * widest:
+            continue
+        found.append(
+            Diagnostic(
+                loaded.pos(("placement", axis)),
+                f"placement.{axis}: the region [{low:g}, {high:g}] has no room for {widest_name} "
+                f"(radius {widest:g} m needs more than {2 * widest:g} m)",
+                "widen the placement region or make the footprints smaller",
+                code="placement-room",
+            )
+        )
+    return found
+
+
 TASK_FILE = YamlFileKind(
     "task",
     shape_hint="start with 'scenario: <name>'",
@@ -129,7 +155,7 @@ def load_task(path: str | Path) -> LoadedTask:
     path = Path(path)
     config, tree = load_yaml_model(path, TaskConfig, TASK_FILE)
     loaded = LoadedTask(config, path, tree)
-    problems = _reference_diagnostics(loaded)
+    problems = _reference_diagnostics(loaded) + _placement_diagnostics(loaded)
     if problems:
         raise DiagnosticError(problems)
     return loaded

@@ -23,10 +23,12 @@ from mdrlbt.sim.scenario_catalog import (
     GOAL_PREDICATES,
     NameTable,
     find_task_file,
-    name_table,
     scenario_names,
     split_names,
+    unknown_scenario_hint,
 )
+from mdrlbt.sim.scene_file import scene_text_problems
+from mdrlbt.sim.task_loader import load_task
 
 _NAMED_PORTS = ("task", "item", "object")
 _LIST_PORTS = {"objects": "object"}
@@ -177,19 +179,31 @@ def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic
     return problems
 
 
+def scenario_task_file(doc: TreeDocument) -> Path:
+    """The task file of the scenario ``doc`` names: a built-in scenario's name, or a path
+    read from the tree file's folder (as includes are). ``DiagnosticError`` at the
+    ``scenario`` value if it names none or nothing that exists."""
+    if doc.scenario is None:
+        raise DiagnosticError([missing_scenario(doc, scenario_names())])
+    found = find_task_file(doc.scenario, Path(doc.path).parent)
+    if found is None:
+        raise DiagnosticError([unknown_scenario(doc)])
+    return found
+
+
 def scenario_checks(doc: TreeDocument) -> list[Diagnostic]:
     """Every problem of ``doc`` against the scenario it names (none if it names none), in
     file order; problems of the scenario's own task file are reported at their place there."""
     if doc.scenario is None:
         return []
-    if find_task_file(doc.scenario) is None:
-        return [unknown_scenario(doc, scenario_names())]
     try:
-        names = name_table(doc.scenario)
+        task = load_task(scenario_task_file(doc))
     except DiagnosticError as error:
         return list(error.diagnostics)
+    names = NameTable.of(task.config)
     found = check_scenario_names(doc, names, names.scenario) + check_learning_names(doc, names)
-    return sorted(found, key=lambda d: (d.pos.file, d.pos.line, d.pos.column))
+    in_tree = sorted(found, key=lambda d: (d.pos.file, d.pos.line, d.pos.column))
+    return scene_text_problems(task) + in_tree
 
 
 def missing_scenario(doc: TreeDocument, valid: list[str]) -> Diagnostic:
@@ -217,11 +231,11 @@ def _scenario_pos(doc: TreeDocument) -> SourcePos:
     return doc.pos
 
 
-def unknown_scenario(doc: TreeDocument, valid: list[str]) -> Diagnostic:
+def unknown_scenario(doc: TreeDocument) -> Diagnostic:
     name = doc.scenario or ""
     return Diagnostic(
         _scenario_pos(doc),
         f"unknown scenario {name!r}",
-        did_you_mean(name, valid),
+        unknown_scenario_hint(name, Path(doc.path).parent),
         code="scenario",
     )

@@ -24,6 +24,7 @@ import mujoco.batch
 import numpy as np
 import numpy.typing as npt
 
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError
 from mdrlbt.sim.contact_gate import ContactGate
 from mdrlbt.sim.copy_view import CopyView
 from mdrlbt.sim.motion import Movers
@@ -34,7 +35,7 @@ from mdrlbt.sim.observations import (
     self_observation,
     unknown_groups,
 )
-from mdrlbt.sim.placement import Footprints, Region, place
+from mdrlbt.sim.placement import Footprints, PlacementError, Region, place
 from mdrlbt.sim.rays import RayFan
 from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR as SCENARIOS_DIR
 from mdrlbt.sim.scenario_catalog import scenario_names as scenario_names
@@ -112,7 +113,11 @@ class World:
             name: np.zeros((n_envs, size), dtype=np.float32) for name, size in self.sizes.items()
         }
         self._flat: dict[tuple[str, ...], npt.NDArray[np.float32]] = {}
-        self.reset()
+        try:
+            self.reset()
+        except PlacementError as error:  # the region cannot hold the footprints it must
+            pos = self.task.pos(("placement",), key=True)
+            raise DiagnosticError([Diagnostic(pos, str(error), code="placement")]) from None
 
     # ---- names to indices (resolve once, then index: hot loops never look names up)
     def object_index(self, name: str) -> int:

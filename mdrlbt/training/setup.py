@@ -108,17 +108,12 @@ def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[
 
 def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file."""
-    from mdrlbt.sim.tree_checks import check_scenario_names, missing_scenario, unknown_scenario
-    from mdrlbt.sim.world import World, scenario_names
+    from mdrlbt.sim.tree_checks import check_scenario_names, scenario_task_file
+    from mdrlbt.sim.world import World
 
     doc = load_document(str(tree_path))
     blueprint = compile_tree(doc, learning_registry())
-    valid = scenario_names()
-    if doc.scenario is None:
-        raise DiagnosticError([missing_scenario(doc, valid)])
-    if doc.scenario not in valid and not Path(doc.scenario).exists():
-        raise DiagnosticError([unknown_scenario(doc, valid)])
-    sim = SimWorld(World(doc.scenario, n_envs, seed=seed))
+    sim = SimWorld(World(scenario_task_file(doc), n_envs, seed=seed))
     problems = check_scenario_names(doc, sim.world.rules, sim.world.config.scenario)
     if problems:
         raise DiagnosticError(problems)

@@ -143,5 +143,6 @@ def test_unknown_scenario_lists_the_valid_ones() -> None:
         World("fire_rescue_9", n_envs=1)
     assert [str(d) for d in raised.value.diagnostics] == [
         "fire_rescue_9:1:1: error: unknown scenario 'fire_rescue_9' "
-        "(valid: coins_2d, fire_rescue_1, fire_rescue_2, fire_rescue_3)"
+        "(did you mean 'fire_rescue_3'? valid: coins_2d, fire_rescue_1, fire_rescue_2, "
+        "fire_rescue_3)"
     ]

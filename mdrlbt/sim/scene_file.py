@@ -1,0 +1,78 @@
+"""A scenario's ``scene.xml`` read as text, without MuJoCo: what ``mdrlbt validate`` can check
+of a scene, and what the world checks before MuJoCo compiles it.
+
+The file must be UTF-8 text without NUL bytes, well-formed XML (read with the same hardened
+parser as tree files: no DOCTYPE, no entities), and every ``<option timestep>`` a finite
+number of seconds above 0: MuJoCo accepts ``timestep="nan"``, and a clock that never
+advances would run an evaluation forever. Each problem names the scene file and its line.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.source import FileKind, read_source
+from mdrlbt.dsl.xml_reader import XElement, parse_xml
+from mdrlbt.sim.task_loader import LoadedTask
+
+SCENE_FILES = FileKind("a scene file", "scene files", "MJCF .xml", "an MJCF .xml file")
+
+
+def scene_path(loaded: LoadedTask) -> Path:
+    """The scene file a task file names (``scene:``, read from the task file's folder)."""
+    return loaded.directory / loaded.config.scene
+
+
+def timestep_problem(value: float | str, pos: SourcePos) -> Diagnostic | None:
+    """A diagnostic unless ``value`` is a finite number of seconds above 0."""
+    try:
+        seconds = float(value)
+    except ValueError:
+        seconds = math.nan
+    if math.isfinite(seconds) and seconds > 0:
+        return None
+    return Diagnostic(
+        pos,
+        f"option timestep must be a finite number of seconds above 0, got {str(value)!r}",
+        'e.g. <option timestep="0.02"/>',
+        code="scene-timestep",
+    )
+
+
+def _elements(root: XElement) -> list[XElement]:
+    found, stack = [], [root]
+    while stack:
+        element = stack.pop()
+        found.append(element)
+        stack.extend(reversed(element.children))
+    return found
+
+
+def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
+    """Every problem found in the text of ``loaded``'s scene file (none: MuJoCo may load it)."""
+    path = scene_path(loaded)
+    if not path.exists():
+        return [
+            Diagnostic(
+                loaded.pos(("scene",)),
+                f"scene: no file {loaded.config.scene!r} next to the task file",
+                f"looked for {path}",
+                code="scene-missing",
+            )
+        ]
+    try:
+        source = read_source(str(path), SCENE_FILES)
+    except DiagnosticError as error:
+        return list(error.diagnostics)
+    root, problems = parse_xml(source)
+    if root is None or problems:
+        return problems
+    for element in _elements(root):
+        attribute = element.attrs.get("timestep")
+        if element.tag == "option" and attribute is not None:
+            found = timestep_problem(attribute.value, attribute.value_pos or attribute.pos)
+            if found is not None:
+                problems.append(found)
+    return problems
