@@ -39,9 +39,19 @@ COMMAND_MODULES = (
 EXIT_INVALID = 2
 EXIT_FAILED = 1
 
+SCENARIO_HELP = (
+    "A tree's 'scenario:' is a built-in scenario's name (fire_rescue_1, fire_rescue_2, "
+    "fire_rescue_3, coins_2d) or a path to a scenario of your own: a folder holding "
+    "task.yaml and the scene.xml it names (or the task.yaml itself). A path holds a '/' or "
+    "starts with '.' (scenario: ./my_arena), and a relative path is read from the tree "
+    "file's folder, as includes are; a bare name never means a folder of the working "
+    "directory."
+)
+
 app = typer.Typer(
     name="mdrlbt",
-    help="Behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes.",
+    help="Behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes.\n\n"
+    + SCENARIO_HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -101,7 +111,9 @@ def validate(
         OutputFormat, typer.Option("--format", help="text: file:line:col lines; json: a list.")
     ] = OutputFormat.TEXT,
 ) -> None:
-    """Check tree files: print every problem as file:line:col; exit 2 if any is an error."""
+    """Check tree files: print every problem as file:line:col; exit 2 if any is an error.
+
+    Also checks what each tree reads: its includes, its scenario's task.yaml and scene.xml."""
     from mdrlbt.dsl.loader import has_errors
 
     # a file is ok only if nothing it reads (its includes, its scenario's files) has an error

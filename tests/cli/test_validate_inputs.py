@@ -81,3 +81,10 @@ def test_ok_is_not_printed_after_an_error_in_an_included_file(tmp_path: Path) ->
         f"{included}:3:21: error: binary file: it contains a NUL byte (tree files are UTF-8 "
         f"text (.yaml, .yml or .xml); included at {main}:2:12)"
     ]
+
+
+def test_help_says_what_a_scenario_name_and_a_scenario_path_mean() -> None:
+    result = runner.invoke(cli.app, ["--help"], terminal_width=400)
+    assert result.exit_code == 0
+    shown = " ".join(result.stdout.replace("│", " ").split())
+    assert " ".join(cli.SCENARIO_HELP.split()) in shown
