@@ -11,12 +11,14 @@ One control step of the ``EvalLoop`` (DESIGN.md, "Execution with learning nodes"
    answerer a caller adds (this is the hook between tick and step);
 4. the world steps; copies finished by their tree, by completing every task or by the time
    limit end their episode: its score, time and completion are recorded, and the copy is
-   reset in place with a fresh tree instance.
+   reset in place with a fresh tree instance to play the next episode not yet started.
 
-Episodes are counted exactly and without favouring short ones: copy ``i`` runs
-``episodes // n + (i < episodes % n)`` episodes and then stops, so the set of episodes
-does not depend on which ones end first. Results are recorded in the order episodes end
-(step, then copy index); with the same tree, seed and copies every number is identical.
+Episodes are counted exactly and without favouring short ones: the run plays episodes
+``first_episode`` to ``first_episode + episodes - 1``, every one to its end, and each draws
+its placement and every other random number from (seed, episode index) (``episode_seeds``).
+Results are stored by episode index, so the same tree and seed give the same number for every
+episode whatever the copy count (``--envs``), and two trees evaluated with one seed are
+paired episode by episode.
 
 The learning trainer's ``mdrlbt.learning.episodes.EpisodeRunner`` is the same step with
 reward routing and no episode quota; this loop is the one for measuring.
@@ -52,12 +54,16 @@ class DecisionSource(Protocol):
 class EvalWorld(Protocol):
     n_envs: int
     state: Any
+    episode: npt.NDArray[np.int64]
+    """The index of every copy's current episode."""
+    next_episode: int
 
     def set_actions(self, actions: npt.ArrayLike) -> None: ...
 
     def step(self) -> None: ...
 
-    def reset(self, mask: npt.ArrayLike | None = None) -> None: ...
+    def reset(self, mask: npt.ArrayLike | None = None, first_episode: int | None = None) -> None:
+        """Start the next episodes (from ``first_episode`` on when given) in ``mask``."""
 
     def mark_finished(self, mask: npt.ArrayLike) -> None: ...
 
@@ -66,6 +72,8 @@ class EvalWorld(Protocol):
 
 @dataclass(frozen=True)
 class EpisodeLog:
+    """Every episode's results, in episode order."""
+
     scores: npt.NDArray[np.float64]
     times: npt.NDArray[np.float64]
     completed: npt.NDArray[np.bool_]
@@ -162,14 +170,25 @@ class EvalLoop:
         self.steps += 1
         return np.flatnonzero(counting & world.state.finished)
 
-    def run(self, episodes: int, on_progress: Callable[[int], None] | None = None) -> EpisodeLog:
-        """Run ``episodes`` episodes over the world's copies (see the module docstring)."""
+    def run(
+        self,
+        episodes: int,
+        on_progress: Callable[[int], None] | None = None,
+        first_episode: int = 0,
+    ) -> EpisodeLog:
+        """Run episodes ``first_episode`` to ``first_episode + episodes - 1`` over the
+        world's copies (see the module docstring); results in episode order."""
         world = self.world
         n = world.n_envs
         if episodes < 1:
             raise ValueError(f"episodes must be at least 1, got {episodes}")
-        quota = np.full(n, episodes // n) + (np.arange(n) < episodes % n)
-        self.counting[:] = quota > 0
+        if first_episode < 0:
+            raise ValueError(f"first_episode must be at least 0, got {first_episode}")
+        everyone = np.arange(n)
+        self.restart(everyone)
+        world.reset(everyone, first_episode=first_episode)
+        started = min(n, episodes)
+        self.counting[:] = everyone < started
         scores = np.empty(episodes)
         times = np.empty(episodes)
         completed = np.empty(episodes, dtype=bool)
@@ -181,19 +200,20 @@ class EvalLoop:
             ended = self.step()
             if len(ended) == 0:
                 continue
-            end = recorded + len(ended)
-            scores[recorded:end] = world.scores()[ended]
-            times[recorded:end] = state.time[ended]
-            completed[recorded:end] = state.succeeded[ended]
-            walls[recorded:end] = state.wall_contacts[ended]
-            violations[recorded:end] = state.violations[ended]
-            recorded = end
-            quota[ended] -= 1
-            again = ended[quota[ended] > 0]
-            self.counting[ended[quota[ended] == 0]] = False
-            if len(again):
+            slots = world.episode[ended] - first_episode
+            scores[slots] = world.scores()[ended]
+            times[slots] = state.time[ended]
+            completed[slots] = state.succeeded[ended]
+            walls[slots] = state.wall_contacts[ended]
+            violations[slots] = state.violations[ended]
+            recorded += len(ended)
+            more = min(len(ended), episodes - started)
+            self.counting[ended[more:]] = False
+            if more:
+                again = ended[:more]
                 self.restart(again)
-                world.reset(again)
+                world.reset(again)  # they take the next episodes, in copy order
+                started += more
             if on_progress is not None:
                 on_progress(recorded)
         return EpisodeLog(scores, times, completed, walls, violations)
@@ -321,9 +341,13 @@ def evaluate(
     seed: int = 0,
     envs: int = DEFAULT_ENVS,
     on_progress: Callable[[int], None] | None = None,
+    first_episode: int = 0,
+    deterministic: bool = True,
 ) -> tuple[EvalSummary, EpisodeLog]:
-    """Evaluate the tree at ``path`` for exactly ``episodes`` episodes."""
+    """Evaluate the tree at ``path`` on exactly ``episodes`` episodes, those numbered from
+    ``first_episode`` on; a trained run's policies act greedily unless ``deterministic`` is
+    false."""
     copies = copies_for(episodes, envs)
-    run = prepare(path, copies, seed)
-    log = run.loop.run(episodes, on_progress)
+    run = prepare(path, copies, seed, deterministic)
+    log = run.loop.run(episodes, on_progress, first_episode)
     return EvalSummary.of(log, path, run.scenario, copies, seed), log

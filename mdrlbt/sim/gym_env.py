@@ -70,8 +70,12 @@ class ScenarioEnv(gym.Env[ObsArray, Any]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[ObsArray, dict[str, Any]]:
+        first = self._np_random is None
         super().reset(seed=seed)
-        self.world.rng = self.np_random
+        if seed is not None:
+            self.world.reseed(seed)
+        elif first:  # gymnasium: an unseeded first reset draws its seed from the OS
+            self.world.reseed(int(self.np_random.integers(2**63)))
         self.world.reset()
         return self._observe(), {}
 
@@ -117,7 +121,7 @@ class ScenarioVectorEnv(VectorEnv[ObsArray, Any, npt.NDArray[Any]]):
     ) -> tuple[ObsArray, dict[str, Any]]:
         if seed is not None:
             first = seed if isinstance(seed, int) else seed[0]
-            self.world.rng = np.random.default_rng(first)
+            self.world.reseed(first)
         self.world.reset()
         return self.world.observe(self.groups).copy(), {}
 

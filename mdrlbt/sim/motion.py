@@ -10,6 +10,8 @@ alone (sliding along the wall); if both are blocked the mover stays and turns ar
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import numpy.typing as npt
 
@@ -44,22 +46,26 @@ class Movers:
     def any(self) -> bool:
         return len(self.index) > 0
 
-    def reset(self, rows: npt.NDArray[np.intp], rng: np.random.Generator) -> None:
-        self.heading[rows] = rng.uniform(-np.pi, np.pi, size=(len(rows), len(self.index)))
+    def reset(self, rows: npt.NDArray[np.intp], draws: Sequence[np.random.Generator]) -> None:
+        """Random headings for the movers of ``rows``, one generator (episode) per row."""
+        if self.any:
+            count = len(self.index)
+            self.heading[rows] = [draw.uniform(-np.pi, np.pi, size=count) for draw in draws]
 
     def _free(self, xy: FloatArray) -> npt.NDArray[np.bool_]:
         radius = self.clearance[:, None]
         inside = np.all((xy - radius >= self.low) & (xy + radius <= self.high), axis=-1)
         return inside & self.walls.clear_of(xy, self.clearance)
 
-    def step(self, state: EpisodeState, agent_xy: FloatArray, rng: np.random.Generator) -> None:
-        """Move every visible mover of every unfinished copy by one decision."""
+    def step(self, state: EpisodeState, agent_xy: FloatArray, turns: FloatArray) -> None:
+        """Move every visible mover of every unfinished copy by one decision; ``turns``
+        (N, M) are standard normal draws, each copy's from its episode's stream."""
         if not self.any:
             return
         xy = state.object_xy[:, self.index]
         away = xy - agent_xy[:, None, :]
         fleeing = np.hypot(away[..., 0], away[..., 1]) < self.flee_distance
-        turn = rng.normal(size=self.heading.shape) * self.turn_std
+        turn = turns * self.turn_std
         self.heading = np.where(
             fleeing, np.arctan2(away[..., 1], away[..., 0]), self.heading + turn
         )

@@ -70,6 +70,9 @@ class Navigator:
         self.unreachable = np.zeros(n, dtype=bool)
         self.detour_side = np.ones(n)
         """+1: pass zones keeping them on the right (counterclockwise), -1: on the left."""
+        self._episode = np.full(n, -1, dtype=np.int64)
+        """The episode each copy's steering state belongs to: a new one starts afresh, so an
+        episode steers the same whichever episodes its copy played before."""
         self.path_radius = world.config.agent.radius + PATH_MARGIN
         self._task_radius = self._rule_radii()
 
@@ -108,6 +111,10 @@ class Navigator:
             return
         self.requested[rows] = False
         world = self.world
+        fresh = rows[world.episode[rows] != self._episode[rows]]
+        if len(fresh):
+            self.detour_side[fresh] = 1.0
+            self._episode[fresh] = world.episode[fresh]
         xy = world.agent_xy[rows]
         goal_xy = world.state.object_xy[rows, self.goal[rows]]
         aim, stuck = self._path_aim(xy, goal_xy)

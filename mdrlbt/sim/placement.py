@@ -4,10 +4,13 @@ Footprints are circles. Each thing is placed in turn (fixed ones first, then the
 the random objects); for every copy being reset a round draws ``CANDIDATES`` positions at
 once, keeps those clear of the walls and of everything placed before (and, for objects, far
 enough from the agent), and takes the first; copies with no valid candidate draw again.
+Every copy draws from its own generator (its episode's: ``episode_seeds``), so a copy's
+placement does not depend on the others reset with it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,13 +67,14 @@ def _valid(
 
 
 def place(
-    rng: np.random.Generator,
-    count: int,
+    generators: Sequence[np.random.Generator],
     footprints: Footprints,
     walls: Walls,
     region: Region,
 ) -> FloatArray:
-    """Positions (count, K, 2) of every thing for ``count`` copies, without overlaps."""
+    """Positions (count, K, 2) of every thing for one copy per generator, without
+    overlaps."""
+    count = len(generators)
     things = len(footprints.names)
     positions = np.zeros((count, things, 2))
     order = [k for k in range(things) if footprints.fixed[k]]
@@ -85,7 +89,9 @@ def place(
         low, high = region.low + radius, region.high - radius
         pending = np.arange(count)
         for _ in range(region.max_tries):
-            candidates = rng.uniform(low, high, size=(len(pending), CANDIDATES, 2))
+            candidates = np.stack(
+                [generators[row].uniform(low, high, size=(CANDIDATES, 2)) for row in pending]
+            )
             valid = _valid(candidates, index, placed, positions[pending], footprints, walls, region)
             found = valid.any(axis=1)
             first = valid.argmax(axis=1)

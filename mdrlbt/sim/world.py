@@ -9,9 +9,11 @@ Finished copies (all required tasks done, time limit, or ``mark_finished`` by a 
 their state and clock until ``reset`` re-randomizes them; the physics of every row steps
 anyway (the batch steps all rows at once).
 
-Determinism: one ``numpy.random.Generator`` seeded at construction drives every draw, so the
-same scenario, seed, n_envs and calls give identical numbers; ``mujoco.batch`` is
-bit-identical at any thread count.
+Determinism: the world numbers the episodes it starts (``next_episode``; copies reset
+together take the next numbers in copy order) and draws everything random in an episode from
+generators of (seed, episode index) (``episode_seeds``): the same episode is the same
+whichever copy plays it and however many copies there are; ``mujoco.batch`` is bit-identical
+at any thread count. The episode count is the only random state (``random_state``).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import numpy.typing as npt
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError
 from mdrlbt.sim.contact_gate import ContactGate
 from mdrlbt.sim.copy_view import CopyView
+from mdrlbt.sim.episode_seeds import MOTION, PLACEMENT, CopyStreams, episode_rng
 from mdrlbt.sim.motion import Movers
 from mdrlbt.sim.observations import (
     NO_TARGET,
@@ -87,7 +90,13 @@ class World:
         self.movers = Movers(config, scene.walls, n_envs, scene.decision_seconds)
         self.context = RuleContext(config, rules, scene.walls, scene.decision_seconds)
         self.target = np.full(n_envs, NO_TARGET, dtype=np.intp)
-        self.rng = np.random.default_rng(seed)
+        self._copies = np.arange(n_envs)
+        self.seed = seed
+        self.next_episode = 0
+        """The index the next episode started gets."""
+        self.episode = np.full(n_envs, -1, dtype=np.int64)
+        """The index of every copy's current episode."""
+        self._motion_noise = CopyStreams(n_envs)
         self._footprints = self._make_footprints()
         placement = config.placement
         self._region = Region(
@@ -145,8 +154,22 @@ class World:
         )
 
     # ---- episode control
-    def reset(self, mask: npt.ArrayLike | None = None) -> None:
-        """Re-randomize the copies in ``mask`` (bool (N,) or indices; all when None)."""
+    def reseed(self, seed: int) -> None:
+        """Number episodes from 0 again, drawn from ``seed`` (takes effect at the next reset)."""
+        self.seed = seed
+        self.next_episode = 0
+
+    def random_state(self) -> dict[str, int]:
+        """What a checkpoint must keep to go on exactly (see ``set_random_state``)."""
+        return {"seed": self.seed, "next_episode": self.next_episode}
+
+    def set_random_state(self, state: dict[str, int]) -> None:
+        self.seed = int(state["seed"])
+        self.next_episode = int(state["next_episode"])
+
+    def reset(self, mask: npt.ArrayLike | None = None, first_episode: int | None = None) -> None:
+        """Start the next episodes in the copies of ``mask`` (bool (N,) or indices; all when
+        None), in copy order; from episode ``first_episode`` on when it is given."""
         if mask is None:
             rows = np.arange(self.n_envs)
         else:
@@ -157,15 +180,25 @@ class World:
         self.batch.reset(rows, stage=mujoco.mjtStage.mjSTAGE_NONE)
         state, rules = self.state, self.rules
         state.clear(rows)
-        positions = place(self.rng, len(rows), self._footprints, self.scene.walls, self._region)
-        present = self.rng.random((len(rows), len(rules.object_names))) < rules.presence
+        if first_episode is not None:
+            self.next_episode = first_episode
+        episodes = self.next_episode + np.arange(len(rows))
+        self.next_episode += len(rows)
+        self.episode[rows] = episodes
+        draws = [episode_rng(self.seed, int(e), PLACEMENT) for e in episodes]
+        positions = place(draws, self._footprints, self.scene.walls, self._region)
+        objects = len(rules.object_names)
+        present = np.array([draw.random(objects) for draw in draws]) < rules.presence
         state.present[rows] = present
         state.visible[rows] = present
         state.object_xy[rows] = positions[:, 1:]
         state.required[rows] = required_tasks(rules, present)
         self.agent_xy[rows] = positions[:, 0]
-        self.agent_yaw[rows] = self.rng.uniform(-np.pi, np.pi, size=len(rows))
-        self.movers.reset(rows, self.rng)
+        self.agent_yaw[rows] = [draw.uniform(-np.pi, np.pi) for draw in draws]
+        self.movers.reset(rows, draws)
+        if self.movers.any:
+            motion = [episode_rng(self.seed, int(e), MOTION) for e in episodes]
+            self._motion_noise.restart(rows.tolist(), motion)
         self.target[rows] = NO_TARGET
         self._sync_mocap()
 
@@ -208,7 +241,9 @@ class World:
         """Advance every copy by one decision (physics substeps, movers, rules, mocap)."""
         self.contact_gate.update(self.agent_xy, self.agent_velocity)
         self.batch.step(nstep=self.config.substeps)
-        self.movers.step(self.state, self.agent_xy, self.rng)
+        if self.movers.any:
+            turns = self._motion_noise.normal(self._copies, len(self.movers.index))
+            self.movers.step(self.state, self.agent_xy, turns)
         apply_rules(self.context, self.state, self.agent_xy)
         self._sync_mocap()
 

@@ -56,9 +56,18 @@ class SimWorld:
         self.world.step()
         self.version[0] += 1
 
-    def reset(self, copies: np.ndarray | None = None) -> None:
-        self.world.reset(copies)
+    def reset(self, copies: np.ndarray | None = None, first_episode: int | None = None) -> None:
+        self.world.reset(copies, first_episode)
         self.version[0] += 1
+
+    @property
+    def episode(self) -> np.ndarray:
+        """The index of every copy's current episode (``World.episode``)."""
+        return self.world.episode
+
+    @property
+    def next_episode(self) -> int:
+        return self.world.next_episode
 
     def mark_finished(self, mask: np.ndarray) -> None:
         self.world.mark_finished(mask)

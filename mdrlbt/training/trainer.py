@@ -9,9 +9,10 @@ steps summed over copies, like ML-Agents' step counter.
 Checkpoints are synchronization points: every running episode is ended (truncated, so the
 learners bootstrap) and every copy restarts after the checkpoint is written. A resumed run
 restores the learners (weights, optimizers, normalizers, counters, random state, rollout
-buffer) and the world's random state, then restarts every copy, so it continues exactly as
-the uninterrupted run continued after that checkpoint (a replay buffer is restored only
-with ``save_replay_buffer``). Ctrl-C is caught between steps and writes a checkpoint.
+buffer) and the world's episode count (its only random state), then restarts every copy,
+so it continues exactly as the uninterrupted run continued after that checkpoint (a replay
+buffer is restored only with ``save_replay_buffer``). Ctrl-C is caught between steps and
+writes a checkpoint.
 """
 
 from __future__ import annotations
@@ -237,7 +238,7 @@ def _checkpoint(session: Session, prepared: Prepared, run_dir: Path, episodes: i
     state = {
         "steps": runner.total_steps,
         "episodes": episodes,
-        "world_rng": world.rng.bit_generator.state,
+        "world": world.random_state(),
     }
     path = checkpoint_path(run_dir, runner.total_steps)
     save_checkpoint(path, session.brains, state)
@@ -250,8 +251,12 @@ def _resume(session: Session, prepared: Prepared, path: Path) -> int:
     restore_brains(payload, session.brains, path, with_buffers=True)
     state = trainer_state(payload)
     runner = session.runner
+    if "world" not in state and "world_rng" in state:
+        raise CheckpointError(
+            path, "was written before episodes were seeded one by one; train the run afresh"
+        )
     try:
-        prepared.sim.world.rng.bit_generator.state = state["world_rng"]
+        prepared.sim.world.set_random_state(state["world"])
         runner.total_steps = int(state["steps"])
     except (KeyError, TypeError, ValueError):
         raise CheckpointError(path, "has no trainer state (it was not written by train)") from None

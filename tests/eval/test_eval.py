@@ -51,18 +51,20 @@ def test_episodes_are_counted_exactly(episodes: int, envs: int, copies: int) -> 
     assert (summary.episodes, summary.envs, len(log.times)) == (episodes, copies, episodes)
 
 
-def test_each_copy_runs_its_share_of_the_episodes() -> None:
+def test_every_episode_is_played_once_and_copies_stop_when_none_is_left() -> None:
     run = prepare(EXP1, 4, seed=2)
-    resets = np.zeros(4, dtype=int)
-    restart = run.loop.restart
+    started: list[int] = []
+    reset = run.world.reset
 
-    def counting_restart(copies: np.ndarray) -> None:
-        resets[copies] += 1
-        restart(copies)
+    def recording_reset(mask=None, first_episode=None) -> None:  # noqa: ANN001
+        reset(mask, first_episode)
+        rows = np.arange(4) if mask is None else np.asarray(mask)
+        started.extend(run.world.episode[rows].tolist())
 
-    run.loop.restart = counting_restart
-    run.loop.run(10)
-    assert resets.tolist() == [2, 2, 1, 1]  # 3, 3, 2, 2 episodes: a reset between each
+    run.world.reset = recording_reset
+    run.loop.run(10, first_episode=5)
+    assert sorted(started) == list(range(5, 15))
+    assert not run.loop.counting.any()
 
 
 def test_same_seed_and_copies_give_identical_json(cli: typer.Typer) -> None:

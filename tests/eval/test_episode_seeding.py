@@ -1,0 +1,63 @@
+"""Episodes seeded from (seed, episode index): the same episode whatever the copy count."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mdrlbt.evaluate import evaluate
+from mdrlbt.sim.world import World
+
+TREES = Path(__file__).resolve().parents[2] / "trees"
+
+
+@pytest.mark.parametrize(("tree", "episodes", "counts"), [
+    ("exp1_bt.yaml", 64, (1, 7, 64)),
+    ("exp3_bt.yaml", 12, (1, 5, 12)),  # absent objects, a moving criminal, detours
+])  # fmt: skip
+def test_copy_count_does_not_change_any_episode(
+    tree: str, episodes: int, counts: tuple[int, ...]
+) -> None:
+    logs = [evaluate(str(TREES / tree), episodes, seed=3, envs=n)[1] for n in counts]
+    for log in logs[1:]:
+        np.testing.assert_array_equal(log.scores, logs[0].scores)
+        np.testing.assert_array_equal(log.times, logs[0].times)
+        np.testing.assert_array_equal(log.wall_contacts, logs[0].wall_contacts)
+    assert len(set(logs[0].times.tolist())) > 1  # the episodes differ among themselves
+
+
+def test_a_later_block_of_episodes_is_the_same_episodes() -> None:
+    tree = str(TREES / "exp1_bt.yaml")
+    whole = evaluate(tree, 20, seed=4, envs=6)[1]
+    tail = evaluate(tree, 8, seed=4, envs=3, first_episode=12)[1]
+    np.testing.assert_array_equal(tail.scores, whole.scores[12:])
+    np.testing.assert_array_equal(tail.times, whole.times[12:])
+
+
+def test_an_episode_is_placed_alike_in_any_copy() -> None:
+    one, many = World("fire_rescue_3", 1, seed=9), World("fire_rescue_3", 5, seed=9)
+    one.reset(first_episode=7)
+    many.reset(np.array([3]), first_episode=7)
+    assert many.episode[3] == one.episode[0] == 7
+    np.testing.assert_array_equal(many.state.object_xy[3], one.state.object_xy[0])
+    np.testing.assert_array_equal(many.state.present[3], one.state.present[0])
+    np.testing.assert_array_equal(many.agent_xy[3], one.agent_xy[0])
+    assert many.agent_yaw[3] == one.agent_yaw[0]
+    for _ in range(20):  # the criminal's random walk follows its episode, not its copy
+        one.step()
+        many.step()
+    np.testing.assert_array_equal(many.state.object_xy[3], one.state.object_xy[0])
+
+
+def test_the_episode_count_is_the_random_state() -> None:
+    world = World("fire_rescue_1", 3, seed=2)
+    state = world.random_state()
+    assert state == {"seed": 2, "next_episode": 3}
+    world.reset()
+    placed = world.state.object_xy.copy()
+    other = World("fire_rescue_1", 3, seed=5)
+    other.set_random_state(state)
+    other.reset()
+    np.testing.assert_array_equal(other.state.object_xy, placed)
