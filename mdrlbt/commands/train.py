@@ -41,6 +41,14 @@ def _number(value: float, digits: int = 2) -> str:
     return "—" if math.isnan(value) else f"{value:.{digits}f}"
 
 
+DIAGNOSTIC_LABELS = {
+    "entropy_fraction": "entropy/uniform",
+    "explained_variance": "expl.var",
+    "alpha": "α",
+}
+"""Short labels of the diagnostics a brain's progress line shows (others show their name)."""
+
+
 class ProgressView:
     """A rich progress display, shown from the first log row on: one bar for the run and
     one line per brain."""
@@ -67,9 +75,13 @@ class ProgressView:
             if task is None:
                 task = display.add_task(f"  {brain.name}", total=None, info="")
                 self.brain_tasks[brain.name] = task
+            diagnostics = "".join(
+                f"  {DIAGNOSTIC_LABELS.get(name, name)} {_number(value)}"
+                for name, value in brain.headline
+            )
             info = (
                 f"{brain.steps} steps  reward {_number(brain.reward_mean, 3)}  "
-                f"updates {brain.updates}"
+                f"updates {brain.updates}{diagnostics}"
             )
             display.update(task, completed=brain.steps, info=info)
 

@@ -68,6 +68,8 @@ class EpisodeResults:
     scores: np.ndarray
     times: np.ndarray
     succeeded: np.ndarray
+    timed_out: np.ndarray
+    """Ended at the time limit, the tree still running."""
 
 
 class EpisodeRunner:
@@ -131,7 +133,8 @@ class EpisodeRunner:
         copies = np.flatnonzero(ended)
         succeeded = statuses[copies] == Status.SUCCESS
         self._restart(copies)
-        return EpisodeResults(copies, scores[copies], times[copies], succeeded & tree_done[copies])
+        done = tree_done[copies]
+        return EpisodeResults(copies, scores[copies], times[copies], succeeded & done, ~done)
 
     def _restart(self, copies: np.ndarray) -> None:
         self.end_episodes(copies)

@@ -5,6 +5,10 @@ ML-Agents' cadence: ``buffer_init_steps`` transitions are gathered before the fi
 then one gradient step per ``steps_per_update`` recorded transitions (``update`` runs all that
 are due at once). The temperature α = exp(log α) starts at ``init_entcoef`` and is learned
 (Haarnoja et al. 2018b, eq. 18).
+
+``update`` returns the mean over its gradient steps of the losses, α, the mean Q of the
+batch's actions and the policy entropy (for discrete actions also its fraction of the uniform
+policy's); each step keeps them as tensors, reduced once per ``update``.
 """
 
 from __future__ import annotations
@@ -69,6 +73,16 @@ class OffPolicyLearner:
         self.steps = 0
         self.updates = 0
         self.steps_since_update = 0.0
+        fraction = ("entropy_fraction",) if space.discrete else ()
+        self.diagnostics: tuple[str, ...] = (
+            "q_mean",
+            "alpha",
+            "entropy",
+            *fraction,
+            "critic_loss",
+            "actor_loss",
+        )
+        """The statistics of ``update`` that say how learning goes (metrics columns)."""
         torch.manual_seed(seed)
 
     def record(self, batch: Transitions) -> None:
@@ -102,9 +116,10 @@ class OffPolicyLearner:
             batch.rewards = self._combined_rewards(batch)
             for name, value in self.gradient_step(batch).items():
                 totals[name] = totals.get(name, 0.0) + value
-        return {name: value / max(due, 1) for name, value in totals.items()}
+        # Statistics may be tensors (summed without a sync per step): one float() per update.
+        return {name: float(value) / max(due, 1) for name, value in totals.items()}
 
-    def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
+    def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         raise NotImplementedError
 
     @property
@@ -137,12 +152,20 @@ class OffPolicyLearner:
         critic_loss: torch.Tensor,
         actor_loss: torch.Tensor,
         alpha: torch.Tensor,
-    ) -> dict[str, float]:
-        """One optimizer step on the three losses, then the target update (τ)."""
+        statistics: dict[str, torch.Tensor],
+    ) -> dict[str, float | torch.Tensor]:
+        """One optimizer step on the three losses, then the target update (τ). Returns the
+        losses, α and ``statistics`` (detached tensors, reduced once per ``update``)."""
         losses = {"temperature": alpha_loss, "critic": critic_loss, "actor": actor_loss}
         values = self.step(losses, self.optimizer, self.gradients)
         self.update_targets(self.hp.tau)
-        return {**values, "alpha": float(alpha)}
+        return {
+            "alpha_loss": values["temperature"],
+            "critic_loss": values["critic"],
+            "actor_loss": values["actor"],
+            "alpha": float(alpha),
+            **statistics,
+        }
 
     def step(
         self,

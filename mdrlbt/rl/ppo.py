@@ -12,9 +12,15 @@ Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decisi
    optional value clipping, gradient-norm clipping and ML-Agents' linear schedules;
 4. the observation normalizer absorbs the buffer (after the update, so that the log-probs
    recorded during collection and recomputed during the update use the same normalization).
+
+``update`` returns the mean losses and the diagnostics CleanRL and SB3 log: entropy (and,
+for discrete actions, its fraction of the uniform policy's), approx-KL, clip fraction and the
+extrinsic head's explained variance; the minibatches only stack tensors, reduced once.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import torch
@@ -85,6 +91,10 @@ class PPO:
         self.signal_reward_means: dict[str, float] = {}
         self.steps = 0
         self.updates = 0
+        self.diagnostics: tuple[str, ...] = (
+            ("entropy", "entropy_fraction") if space.discrete else ("entropy",)
+        ) + ("approx_kl", "clip_fraction", "explained_variance", "value_loss", "policy_loss")
+        """The statistics of ``update`` that say how learning goes (metrics columns)."""
         self.frozen = settings.frozen
         max_steps = settings.max_steps
         self.learning_rate = Decayed(
@@ -219,10 +229,10 @@ class PPO:
                     mb_values,
                     epsilon,
                 )
-                policy_loss, value_loss, entropy = losses
+                policy_loss, value_loss, entropy, approx_kl, clip_fraction = losses
                 loss = policy_loss + 0.5 * value_loss - beta * entropy
                 if not np.isfinite(loss.item()):
-                    self._raise_diverged(losses)
+                    self._raise_diverged(losses[:3])
                 self.gradients.zero()
                 loss.backward()
                 self.gradients.clip_norm(hp.max_grad_norm)
@@ -230,17 +240,35 @@ class PPO:
                 history.append(torch.stack(losses).detach())
                 if self.signals:
                     signal_losses.append(self._update_signals(mb_obs, mb_actions, mb_next))
+        max_entropy = self._uniform_entropy(masks, size)
+        explained = explained_variance(old_values[:, 0], returns[:, 0])
         self.normalizer.update(buf.obs[:size])
         buf.clear()
-        policy_mean, value_mean, entropy_mean = torch.stack(history).mean(0).tolist()
+        # One reduction per update: the minibatches only stacked their statistics.
+        means = torch.cat([torch.stack(history).mean(0), explained.view(1)]).tolist()
+        policy_mean, value_mean, entropy_mean, kl_mean, clipped_mean, explained_value = means
+        fraction = {} if max_entropy is None else {"entropy_fraction": entropy_mean / max_entropy}
         return {
             "policy_loss": policy_mean,
             "value_loss": value_mean,
             "entropy": entropy_mean,
+            **fraction,
+            "approx_kl": kl_mean,
+            "clip_fraction": clipped_mean,
+            "explained_variance": explained_value,
             "reward_signal_loss": float(np.mean(signal_losses)) if signal_losses else 0.0,
             "learning_rate": lr,
             **{f"{name}_reward": value for name, value in self.signal_reward_means.items()},
         }
+
+    def _uniform_entropy(self, masks: torch.Tensor | None, size: int) -> float | None:
+        """Mean entropy of the uniform policy over each row's allowed actions (the largest a
+        discrete policy can have); ``None`` for continuous actions, which have no maximum."""
+        if not self.space.discrete:
+            return None
+        if masks is None:
+            return math.log(self.space.size)
+        return float(np.log(masks.sum(-1).numpy()).mean()) if size else None
 
     def _raise_diverged(self, losses: tuple[torch.Tensor, ...]) -> None:
         for name, value in zip(("policy", "value", "entropy"), losses, strict=True):
@@ -257,8 +285,9 @@ class PPO:
         returns: torch.Tensor,
         old_values: torch.Tensor,
         eps: float,
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Clipped surrogate loss, value loss (summed over heads) and mean entropy."""
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Clipped surrogate loss, value loss (summed over heads), mean entropy, and two
+        statistics without gradient: approx-KL(π_old ‖ π) and the share of clipped ratios."""
         out, values = self.network.split(self.network(obs))
         if self.space.discrete:
             log_probs_all = torch.log_softmax(masked_logits(out, masks), -1)
@@ -268,13 +297,18 @@ class PPO:
             log_std = self.network.log_std.expand_as(out)
             log_probs = gaussian_log_prob(out, log_std, actions)
             entropy = gaussian_entropy(log_std).mean()
-        ratio = torch.exp(log_probs - old_log_probs)
+        log_ratio = log_probs - old_log_probs
+        ratio = torch.exp(log_ratio)
+        with torch.no_grad():
+            # Schulman's unbiased low-variance estimator, as CleanRL logs it.
+            approx_kl = ((ratio - 1.0) - log_ratio).mean()
+            clip_fraction = ((ratio - 1.0).abs() > eps).float().mean()
         surrogate = torch.min(ratio * advantages, ratio.clamp(1.0 - eps, 1.0 + eps) * advantages)
         value_error = (values - returns).pow(2)
         if self.hp.clip_value:
             clipped = old_values + (values - old_values).clamp(-eps, eps)
             value_error = torch.max(value_error, (clipped - returns).pow(2))
-        return -surrogate.mean(), value_error.sum(-1).mean(), entropy
+        return -surrogate.mean(), value_error.sum(-1).mean(), entropy, approx_kl, clip_fraction
 
     def _update_signals(
         self, obs: torch.Tensor, actions: torch.Tensor, next_obs: torch.Tensor
@@ -304,3 +338,13 @@ class PPO:
             parts[name] = signal
             parts[f"{name}_optimizer"] = signal.optimizer
         return parts
+
+
+def explained_variance(values: torch.Tensor, returns: torch.Tensor) -> torch.Tensor:
+    """1 − Var(R − V) / Var(R): 1 when the critic predicts the returns, 0 when it predicts no
+    better than their mean, negative when worse; NaN when the returns do not vary."""
+    returns_variance = returns.var(unbiased=False)
+    if returns.numel() < 2:
+        return torch.tensor(float("nan"))
+    ratio = (returns - values).var(unbiased=False) / returns_variance
+    return torch.where(returns_variance > 0, 1.0 - ratio, float("nan"))

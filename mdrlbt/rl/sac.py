@@ -58,7 +58,7 @@ class SAC(OffPolicyLearner):
         noise = torch.randn(mean.shape, generator=self.generator).numpy()
         return Decision(*_numpy_squashed_gaussian(mean, log_std, noise))
 
-    def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
+    def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         mean, log_std = self.actor(batch.obs)
         actions_pi, log_pi = squashed_gaussian_sample(mean, log_std, self.generator)
         alpha_loss = -(self.log_alpha * (log_pi.detach() + self.target_entropy)).mean()
@@ -79,7 +79,8 @@ class SAC(OffPolicyLearner):
         q_pi = self.critic(torch.cat([batch.obs, actions_pi], -1)).min(0).values.squeeze(-1)
         self._critic_grad(True)
         actor_loss = (alpha * log_pi - q_pi).mean()
-        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha)
+        statistics = {"q_mean": q.detach().mean(), "entropy": -log_pi.detach().mean()}
+        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha, statistics)
 
 
 _HALF_LOG_2PI = np.float32(0.5 * math.log(2.0 * math.pi))

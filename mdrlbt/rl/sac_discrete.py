@@ -58,7 +58,7 @@ class DiscreteSAC(OffPolicyLearner):
         log_pi = torch.log_softmax(masked_logits(self.actor(obs), mask), -1)
         return log_pi.exp(), log_pi
 
-    def gradient_step(self, batch: SampledBatch) -> dict[str, float]:
+    def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         pi, log_pi = self._policy(batch.obs, batch.masks)
         entropy = -(pi * log_pi).sum(-1)
         valid = self.space.size if batch.masks is None else batch.masks.sum(-1).float()
@@ -77,4 +77,11 @@ class DiscreteSAC(OffPolicyLearner):
 
         min_q = q_all.detach().min(0).values
         actor_loss = (pi * (alpha * log_pi - min_q)).sum(-1).mean()
-        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha)
+        mean_entropy = entropy.detach().mean()
+        statistics = {
+            "q_mean": q.detach().mean(),
+            "entropy": mean_entropy,
+            # of the uniform policy over each row's allowed actions (ratio of the means)
+            "entropy_fraction": mean_entropy / torch.log(torch.as_tensor(valid)).mean(),
+        }
+        return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha, statistics)

@@ -36,7 +36,7 @@ from mdrlbt.learning.checkpoints import (
 )
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.training.metrics import EpisodeTally, MetricsLog
+from mdrlbt.training.metrics import EpisodeTally, MetricsLog, headline_of
 from mdrlbt.training.run_dir import RunDirError, prepare_run_dir, read_config, write_config
 from mdrlbt.training.setup import Prepared, prepare, start_session
 
@@ -51,12 +51,14 @@ SYNC_EPISODES = 10
 @dataclass(frozen=True)
 class BrainProgress:
     """One brain at a log row: transitions it has seen, mean return of the node options that
-    ended since the last row (NaN when none did), and its updates so far."""
+    ended since the last row (NaN when none did), its updates so far, and the two diagnostics
+    that matter most for its algorithm (``metrics.HEADLINE``) as (name, value) pairs."""
 
     name: str
     steps: int
     reward_mean: float
     updates: int
+    headline: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -206,6 +208,7 @@ def _progress(row: dict[str, float], total: int, brains: list[Brain]) -> Progres
                 int(row[f"steps_{brain.name}"]),
                 row[f"reward_{brain.name}"],
                 int(row[f"updates_{brain.name}"]),
+                tuple((name, row[f"{name}_{brain.name}"]) for name in headline_of(brain)),
             )
             for brain in brains
         ),

@@ -84,7 +84,7 @@ def test_discrete_sac_expectations_ignore_masked_actions() -> None:
     with torch.no_grad():
         learner.critic_target.layers[-1].bias[:, 0, 1] = 1.0e6  # a masked action's huge Q
     stats = learner.gradient_step(batch)
-    assert np.isfinite(stats["critic"]) and stats["critic"] < 1.0e3
+    assert np.isfinite(stats["critic_loss"]) and stats["critic_loss"] < 1.0e3
 
 
 @pytest.mark.parametrize("kind", ["ppo", "discrete_sac"])
