@@ -10,6 +10,7 @@ call ``.get()`` / ``.set()`` while ticking, so no key is looked up per tick.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable
 from typing import Any
@@ -58,7 +59,10 @@ def _to_int(text: str) -> int:
 def _to_float(text: str) -> float:
     if _FLOAT.fullmatch(text.strip()) is None:
         raise ConversionError(type_phrase(float), text)
-    return float(text)
+    value = float(text)
+    if not math.isfinite(value):  # 1e999: a number too large to hold
+        raise ConversionError("a finite number", text)
+    return value
 
 
 def _to_bool(text: str) -> bool:

@@ -15,7 +15,8 @@ Schedule = Literal["linear", "constant"]
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # .inf and .nan are refused in every setting: an infinite learning rate trains to nan
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class PPOHyperparameters(Strict):

@@ -18,6 +18,9 @@ from mdrlbt.sim.task_loader import OBSERVATION_GROUPS, load_task
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 ACTION_SPACES = ("move4", "thrust_turn")
+ACTION_SHAPES = {"move4": (True, 4), "thrust_turn": (False, 2)}
+"""Each action space as (discrete, size), for estimates made without the simulator (the
+training binding's ``ACTION_SPACES`` are the same spaces)."""
 """What ``World.set_actions`` takes: four discrete moves (forward, backward, turn left, turn
 right), or continuous [thrust, turn] in [-1, 1]."""
 GOAL_PREDICATES = ("reach", "task", "hold", "complete")

@@ -15,6 +15,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Protocol
 
+from mdrlbt.compiler.memory_checks import memory_problems
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.model import Attribute, NodeDoc, TreeDocument
 from mdrlbt.dsl.yaml_model import did_you_mean
@@ -27,6 +28,7 @@ from mdrlbt.sim.scenario_catalog import (
     split_names,
     unknown_scenario_hint,
 )
+from mdrlbt.sim.scenario_needs import brain_shapes, missing_scenario_problem
 from mdrlbt.sim.scene_file import scene_text_problems
 from mdrlbt.sim.task_loader import load_task
 
@@ -192,16 +194,19 @@ def scenario_task_file(doc: TreeDocument) -> Path:
 
 
 def scenario_checks(doc: TreeDocument) -> list[Diagnostic]:
-    """Every problem of ``doc`` against the scenario it names (none if it names none), in
-    file order; problems of the scenario's own task file are reported at their place there."""
+    """Every problem of ``doc`` against the scenario it names, in file order (scenario and
+    learning nodes in a tree naming none; names the scenario lacks; brains whose buffers
+    cannot fit in memory); problems of the scenario's own files are reported there."""
     if doc.scenario is None:
-        return []
+        missing = missing_scenario_problem(doc)
+        return [] if missing is None else [missing]
     try:
         task = load_task(scenario_task_file(doc))
     except DiagnosticError as error:
         return list(error.diagnostics)
     names = NameTable.of(task.config)
     found = check_scenario_names(doc, names, names.scenario) + check_learning_names(doc, names)
+    found += memory_problems(doc, brain_shapes(doc, task.config), n_envs=0)
     in_tree = sorted(found, key=lambda d: (d.pos.file, d.pos.line, d.pos.column))
     return scene_text_problems(task) + in_tree
 

@@ -16,6 +16,7 @@ import numpy as np
 from mdrlbt.bt.ports import blackboard_key
 from mdrlbt.bt.registry import Registry, default_registry
 from mdrlbt.compiler import Blueprint, compile_tree
+from mdrlbt.compiler.memory_checks import BrainShape, memory_problems
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
@@ -118,7 +119,21 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     if problems:
         raise DiagnosticError(problems)
     check_learning_nodes(doc, sim)
-    return Prepared(doc, blueprint, brain_specs(doc, blueprint, sim), sim)
+    specs = brain_specs(doc, blueprint, sim)
+    # an option brain also observes which of its children runs (``Brain.obs_size``)
+    shapes = [
+        BrainShape(
+            spec.name,
+            spec.settings,
+            spec.world_obs_size + (spec.space.size if spec.kind is BrainKind.OPTION else 0),
+            spec.space,
+        )
+        for spec in specs
+    ]
+    too_large = memory_problems(doc, shapes, n_envs)
+    if too_large:
+        raise DiagnosticError(too_large)
+    return Prepared(doc, blueprint, specs, sim)
 
 
 def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:

@@ -1,0 +1,126 @@
+"""``mdrlbt validate`` refuses what ``train`` would: non-finite settings, buffers larger than
+the machine's memory, learning nodes without a scenario; each at its key's file:line:col."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from mdrlbt import cli
+from mdrlbt.compiler import memory_checks
+from mdrlbt.compiler.memory_checks import machine_memory, size_text
+
+runner = CliRunner()
+TREE = """\
+mdrlbt: 1
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [rays, target, self]
+    actions: move4
+    hyperparameters:
+      buffer_size: 8192
+      learning_rate: 3.0e-4
+    rewards: {success_reward: 1.0}
+root:
+  Learn: {brain: navigator, goal: reach, target: victim}
+"""
+
+
+def _validate(tmp_path: Path, text: str) -> tuple[int, list[str]]:
+    path = tmp_path / "t.yaml"
+    path.write_text(text, encoding="utf-8")
+    result = runner.invoke(cli.app, ["validate", str(path)])
+    return result.exit_code, [line.removeprefix(f"{path}:") for line in result.stdout.splitlines()]
+
+
+def test_the_tree_itself_is_ok(tmp_path: Path) -> None:
+    assert _validate(tmp_path, TREE) == (0, [" ok"])
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "expected"),
+    [
+        (
+            "learning_rate: 3.0e-4",
+            "learning_rate: .inf",
+            "10:7: error: brain 'navigator': hyperparameters.learning_rate: Input should be a "
+            "finite number, got inf",
+        ),
+        (
+            "learning_rate: 3.0e-4",
+            "learning_rate: -.inf",
+            "10:7: error: brain 'navigator': hyperparameters.learning_rate: Input should be a "
+            "finite number, got -inf",
+        ),
+        (
+            "success_reward: 1.0",
+            "success_reward: .nan",
+            "11:15: error: brain 'navigator': rewards.success_reward: Input should be a finite "
+            "number, got nan",
+        ),
+    ],
+    ids=["inf", "minus-inf", "nan-reward"],
+)
+def test_non_finite_settings_are_refused(tmp_path: Path, old: str, new: str, expected: str) -> None:
+    assert _validate(tmp_path, TREE.replace(old, new)) == (2, [expected])
+
+
+def test_a_non_finite_port_number_is_refused(tmp_path: Path) -> None:
+    text = TREE.replace("target: victim}", "target: victim, step_penalty: '1e999'}")
+    code, lines = _validate(tmp_path, text)
+    assert (code, lines) == (
+        2,
+        ["13:58: error: Learn: port 'step_penalty' expects a finite number, got '1e999'"],
+    )
+
+
+def test_buffers_larger_than_the_machines_memory_are_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(memory_checks, "machine_memory", lambda: 16 * 1024**3)
+    code, lines = _validate(tmp_path, TREE.replace("buffer_size: 8192", "buffer_size: 1e11"))
+    # 77 observations (55 ray floats, 4 target, 7 self) as two float32 rows, a 4-way action
+    # with its two masks (16 bytes), rewards, steps, log-probabilities, slot and two flags
+    row = 2 * 77 * 4 + 16 + 22
+    assert (code, lines) == (
+        2,
+        [
+            f"9:7: error: brain 'navigator': its buffers need {size_text(1e11 * row)} "
+            "(100000000000 transitions of 77 observations): more than this machine's 16.0 GiB "
+            "of memory (lower hyperparameters.buffer_size)"
+        ],
+    )
+
+
+def test_the_machines_memory_is_read_from_the_system() -> None:
+    memory = machine_memory()
+    assert memory is not None and memory > 2**20
+
+
+def test_a_learning_tree_without_a_scenario_is_refused(tmp_path: Path) -> None:
+    text = TREE.replace("scenario: fire_rescue_1\n", "")
+    assert _validate(tmp_path, text) == (
+        2,
+        [
+            "12:3: error: Learn runs in a scenario, but the tree names none (add 'scenario: "
+            "NAME' at the top (built-in: coins_2d, fire_rescue_1, fire_rescue_2, fire_rescue_3; "
+            "or a path to a scenario folder of your own))"
+        ],
+    )
+
+
+def test_train_refuses_the_same_buffers(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.training.setup import prepare
+
+    monkeypatch.setattr(memory_checks, "machine_memory", lambda: 16 * 1024**3)
+    path = tmp_path / "t.yaml"
+    path.write_text(TREE.replace("buffer_size: 8192", "buffer_size: 1e11"), encoding="utf-8")
+    with pytest.raises(DiagnosticError) as raised:
+        prepare(path, 4, 0)
+    assert [d.code for d in raised.value.diagnostics] == ["brain.memory"]
+    assert str(raised.value.diagnostics[0].pos) == f"{path}:9:7"
