@@ -224,27 +224,25 @@ def tick(
     The clock starts at 0 s and moves --period-ms after each tick, so Sleep, Delay and
     Timeout run the same way every time. A runtime error stops the run with exit code 2."""
     from mdrlbt.bt.blackboard import Blackboard
-    from mdrlbt.cli_tick import run_ticks
-    from mdrlbt.compiler import compile_tree
-    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.cli_tick import prepare_ticks, run_ticks
 
     entries = _blackboard_entries(blackboard or [])
-    doc = _load(file)
-    try:
-        blueprint = compile_tree(doc)
-    except DiagnosticError as error:
-        _print_diagnostics(error.diagnostics, err=True)
-        raise typer.Exit(EXIT_INVALID) from None
+    doc, blueprint, diagnostics = prepare_ticks(str(file))
+    if doc is None or blueprint is None:
+        if as_json:
+            typer.echo(json.dumps(_tick_report([], diagnostics), indent=2))
+        else:
+            _print_diagnostics(diagnostics, err=True)
+        raise typer.Exit(EXIT_INVALID)
+    if not as_json:
+        _print_diagnostics(diagnostics, err=True)  # warnings, before a tick that may not return
     board = Blackboard()
     for key, value in entries.items():
         board.set(key, value)
     records, problem = run_ticks(doc, blueprint, board, ticks, period_ms)
     if as_json:
-        report = {
-            "ticks": [record.as_json() for record in records],
-            "diagnostics": [] if problem is None else [problem.as_json()],
-        }
-        typer.echo(json.dumps(report, indent=2))
+        found = diagnostics if problem is None else [*diagnostics, problem]
+        typer.echo(json.dumps(_tick_report(records, found), indent=2))
     else:
         for record in records:
             typer.echo(str(record))
@@ -252,6 +250,13 @@ def tick(
             typer.echo(str(problem), err=True)
     if problem is not None:
         raise typer.Exit(EXIT_INVALID)
+
+
+def _tick_report(records: list, diagnostics: list[Diagnostic]) -> dict[str, object]:
+    return {
+        "ticks": [record.as_json() for record in records],
+        "diagnostics": [d.as_json() for d in diagnostics],
+    }
 
 
 _registered: list[str] = []

@@ -82,6 +82,48 @@ def _error_diagnostic(
     )
 
 
+def world_node_problem(doc: TreeDocument, path: str) -> Diagnostic | None:
+    """A diagnostic at the first node the tree builds that needs a simulated world (a
+    scenario or learning node), naming the command that runs such a tree."""
+    from mdrlbt.sim.scenario_needs import is_learning_kind, world_nodes
+
+    needing = {id(node) for node in world_nodes(doc)}
+    built = [node for node in nodes_in_build_order(doc) if id(node) in needing]
+    if not built:
+        return None
+    first = min(built, key=lambda node: (node.pos.file, node.pos.line, node.pos.column))
+    if any(is_learning_kind(node.kind) for node in built):
+        hint = f"train it with 'mdrlbt train {path}', then run it with 'mdrlbt eval RUN_DIR'"
+    else:
+        hint = f"run it in its scenario with 'mdrlbt eval {path}'"
+    return Diagnostic(
+        first.pos,
+        f"{first.kind} needs a scenario: 'mdrlbt tick' runs logic-only trees",
+        hint,
+        "tick.scenario",
+    )
+
+
+def prepare_ticks(
+    path: str,
+) -> tuple[TreeDocument | None, Blueprint | None, list[Diagnostic]]:
+    """The document and blueprint to tick, with every diagnostic found (warnings too);
+    ``None`` for both when the file cannot be ticked."""
+    from mdrlbt.compiler import check, compile_tree
+    from mdrlbt.dsl.loader import has_errors, read_document
+
+    doc, diagnostics = read_document(path)
+    if doc is None or has_errors(diagnostics):
+        return None, None, diagnostics
+    diagnostics = diagnostics + check(doc)
+    if has_errors(diagnostics):
+        return None, None, diagnostics
+    needs_world = world_node_problem(doc, path)
+    if needs_world is not None:
+        return None, None, [*diagnostics, needs_world]
+    return doc, compile_tree(doc), diagnostics
+
+
 def run_ticks(
     doc: TreeDocument,
     blueprint: Blueprint,

@@ -21,6 +21,7 @@ from mdrlbt.compiler.brain_checks import check_brains
 from mdrlbt.compiler.build import build_blueprint
 from mdrlbt.compiler.context import CheckContext
 from mdrlbt.compiler.drive_checks import check_concurrent_drivers
+from mdrlbt.compiler.loop_checks import check_endless_loops
 from mdrlbt.compiler.node_checks import check_nodes
 from mdrlbt.compiler.subtree_checks import (
     check_main_tree,
@@ -39,6 +40,7 @@ DOCUMENT_CHECKS = (
     check_subtree_recursion,
     check_brains,
     check_concurrent_drivers,
+    check_endless_loops,
 )
 
 
@@ -64,6 +66,6 @@ def compile_tree(doc: TreeDocument, registry: Registry | None = None) -> Bluepri
     if any(d.severity is Severity.ERROR for d in ctx.diagnostics):
         raise DiagnosticError(_in_file_order(ctx.diagnostics))
     blueprint = build_blueprint(ctx)
-    if ctx.diagnostics:
+    if any(d.severity is Severity.ERROR for d in ctx.diagnostics):
         raise DiagnosticError(_in_file_order(ctx.diagnostics))
     return blueprint

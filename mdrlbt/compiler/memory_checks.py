@@ -17,11 +17,20 @@ from pydantic import ValidationError
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
 from mdrlbt.dsl.model import TreeDocument
-from mdrlbt.rl.buffers import transition_bytes
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.transitions import ActionSpace
 
 MEMINFO = "/proc/meminfo"
+FLOAT32, INT64, BOOL = 4, 8, 1
+
+
+def transition_bytes(obs_size: int, discrete: bool, action_size: int) -> int:
+    """Bytes one row of ``mdrlbt.rl.buffers.TransitionStore`` takes, column by column
+    (counted here without numpy, so that ``mdrlbt validate`` stays light)."""
+    observations = 2 * obs_size * FLOAT32  # obs, next_obs
+    # a discrete action is one int64 with two masks (masks, next_masks); else float32s
+    actions = INT64 + 2 * action_size * BOOL if discrete else action_size * FLOAT32
+    scalars = 3 * FLOAT32 + INT64 + 2 * BOOL  # rewards, steps, log_probs; slots; two flags
+    return observations + actions + scalars
 
 
 def machine_memory() -> int | None:
@@ -56,7 +65,8 @@ class BrainShape:
     name: str
     settings: BrainSettings
     obs_size: int
-    space: ActionSpace
+    discrete: bool
+    action_size: int
 
 
 def buffer_rows(settings: BrainSettings, n_envs: int) -> int:
@@ -79,7 +89,8 @@ def memory_problems(
             rows = buffer_rows(shape.settings, n_envs)
         except ValidationError:
             continue  # reported by the brain checks
-        needs.append((shape, rows * transition_bytes(shape.obs_size, shape.space)))
+        row = transition_bytes(shape.obs_size, shape.discrete, shape.action_size)
+        needs.append((shape, rows * row))
     total = sum(need for _, need in needs)
     if total <= memory:
         return []

@@ -7,17 +7,6 @@ import numpy as np
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 
-def transition_bytes(obs_size: int, space: ActionSpace) -> int:
-    """Bytes one row of a ``TransitionStore`` takes, every column counted."""
-    obs = 2 * obs_size * np.dtype(np.float32).itemsize  # obs and next_obs
-    if space.discrete:
-        actions = np.dtype(np.int64).itemsize + 2 * space.size  # the action, two bool masks
-    else:
-        actions = space.size * np.dtype(np.float32).itemsize
-    scalars = 3 * np.dtype(np.float32).itemsize + np.dtype(np.int64).itemsize + 2
-    return obs + actions + scalars  # rewards, steps, log_probs; slots; two flags
-
-
 class TransitionStore:
     """Fixed-capacity columns of transitions; appends copy a whole batch with numpy at once."""
 

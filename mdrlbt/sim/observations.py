@@ -24,29 +24,11 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from mdrlbt.sim.task_config import TaskConfig
+from mdrlbt.sim.scenario_catalog import group_sizes as group_sizes
 from mdrlbt.sim.task_loader import OBSERVATION_GROUPS
 
 FloatArray = npt.NDArray[np.float64]
 NO_TARGET = -1
-
-
-def group_sizes(ray_width: int, items: int, tasks: int, objects: int) -> dict[str, int]:
-    return {
-        "rays": ray_width,
-        "self": 7 + items,
-        "target": 4,
-        "tasks": 2 * tasks,
-        "targets": 4 * objects,
-    }
-
-
-def task_group_sizes(config: TaskConfig) -> dict[str, int]:
-    """``group_sizes`` of a scenario from its task file alone (``mdrlbt validate``): a fan
-    of ``2 * rays_per_direction + 1`` rays, as ``rays.ray_offsets`` casts."""
-    rays = config.rays
-    width = (2 * rays.rays_per_direction + 1) * (len(rays.detectable_tags) + 2)
-    return group_sizes(width, len(config.item_names()), len(config.tasks), len(config.objects))
 
 
 def unknown_groups(groups: Sequence[str]) -> list[str]:

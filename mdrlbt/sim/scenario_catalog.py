@@ -99,6 +99,25 @@ def task_path(scenario: str | Path, base: str | Path | None = None) -> Path:
     )
 
 
+def group_sizes(ray_width: int, items: int, tasks: int, objects: int) -> dict[str, int]:
+    """The size of each observation group (``mdrlbt.sim.observations`` lists their contents)."""
+    return {
+        "rays": ray_width,
+        "self": 7 + items,
+        "target": 4,
+        "tasks": 2 * tasks,
+        "targets": 4 * objects,
+    }
+
+
+def task_group_sizes(config: TaskConfig) -> dict[str, int]:
+    """``group_sizes`` of a scenario from its task file alone (``mdrlbt validate``): a fan
+    of ``2 * rays_per_direction + 1`` rays, as ``rays.ray_offsets`` casts."""
+    rays = config.rays
+    width = (2 * rays.rays_per_direction + 1) * (len(rays.detectable_tags) + 2)
+    return group_sizes(width, len(config.item_names()), len(config.tasks), len(config.objects))
+
+
 @dataclass(frozen=True)
 class NameTable:
     """Every name a tree may give for one scenario, in task.yaml order."""

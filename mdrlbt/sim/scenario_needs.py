@@ -17,10 +17,8 @@ from mdrlbt.compiler.memory_checks import BrainShape
 from mdrlbt.dsl.diagnostics import Diagnostic
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
-from mdrlbt.sim.observations import task_group_sizes
-from mdrlbt.sim.scenario_catalog import ACTION_SHAPES, scenario_names
+from mdrlbt.sim.scenario_catalog import ACTION_SHAPES, scenario_names, task_group_sizes
 from mdrlbt.sim.task_config import TaskConfig
 
 _SCENARIO_KINDS = frozenset(node_type.name for node_type in SCENARIO_NODE_TYPES)
@@ -35,7 +33,7 @@ def _nodes(doc: TreeDocument) -> Iterator[NodeDoc]:
         stack.extend(reversed(node.children))
 
 
-def _is_learning(kind: str) -> bool:
+def is_learning_kind(kind: str) -> bool:
     node_type = default_registry().get(kind)
     return node_type is not None and node_type.learning
 
@@ -43,7 +41,9 @@ def _is_learning(kind: str) -> bool:
 def world_nodes(doc: TreeDocument) -> list[NodeDoc]:
     """The nodes of ``doc`` that only run in a simulated world (scenario and learning
     nodes), in file order."""
-    return [node for node in _nodes(doc) if node.kind in _SCENARIO_KINDS or _is_learning(node.kind)]
+    return [
+        node for node in _nodes(doc) if node.kind in _SCENARIO_KINDS or is_learning_kind(node.kind)
+    ]
 
 
 def missing_scenario_problem(doc: TreeDocument) -> Diagnostic | None:
@@ -92,11 +92,11 @@ def brain_shapes(doc: TreeDocument, config: TaskConfig) -> list[BrainShape]:
             shape = ACTION_SHAPES.get(settings.actions)
             if shape is None:
                 continue
-            space = ActionSpace(discrete=shape[0], size=shape[1])
+            discrete, size = shape
         elif name in children:
-            space = ActionSpace(discrete=True, size=max(children[name], 1))
-            obs_size += space.size
+            discrete, size = True, max(children[name], 1)
+            obs_size += size
         else:
             continue
-        shapes.append(BrainShape(name, settings, obs_size, space))
+        shapes.append(BrainShape(name, settings, obs_size, discrete, size))
     return shapes

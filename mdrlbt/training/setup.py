@@ -126,7 +126,8 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
             spec.name,
             spec.settings,
             spec.world_obs_size + (spec.space.size if spec.kind is BrainKind.OPTION else 0),
-            spec.space,
+            spec.space.discrete,
+            spec.space.size,
         )
         for spec in specs
     ]

@@ -124,3 +124,14 @@ def test_train_refuses_the_same_buffers(tmp_path: Path, monkeypatch: pytest.Monk
         prepare(path, 4, 0)
     assert [d.code for d in raised.value.diagnostics] == ["brain.memory"]
     assert str(raised.value.diagnostics[0].pos) == f"{path}:9:7"
+
+
+def test_the_estimate_counts_every_column_of_the_buffers() -> None:
+    from mdrlbt.compiler.memory_checks import transition_bytes
+    from mdrlbt.rl.buffers import TransitionStore
+    from mdrlbt.rl.transitions import ActionSpace
+
+    for discrete, size in ((True, 4), (False, 2)):
+        store = TransitionStore(10, 77, ActionSpace(discrete=discrete, size=size))
+        columns = [value for value in vars(store).values() if hasattr(value, "nbytes")]
+        assert sum(column.nbytes for column in columns) == 10 * transition_bytes(77, discrete, size)

@@ -140,7 +140,14 @@ def test_brain_observation_groups_and_action_spaces_are_checked(tmp_path: Path) 
                 "valid: coins_2d, fire_rescue_1, fire_rescue_2, fire_rescue_3)"
             ],
         ),
-        ("", []),
+        (
+            "",
+            [
+                "3:3: error: MoveTo runs in a scenario, but the tree names none (add 'scenario: "
+                "NAME' at the top (built-in: coins_2d, fire_rescue_1, fire_rescue_2, "
+                "fire_rescue_3; or a path to a scenario folder of your own))"
+            ],
+        ),
     ],
     ids=["unknown", "none-named"],
 )
