@@ -17,7 +17,9 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import json
+import os
 import sys
+import tempfile
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -146,6 +148,29 @@ def show(
         dot.write_text(dot_graph(doc), encoding="utf-8")
 
 
+def _same_file(a: Path, b: str | Path) -> bool:
+    """Whether two paths name one file (through links, ``..`` or another spelling)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return a.resolve() == Path(b).resolve()
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file beside it, so that a failed
+    write leaves the old file whole (``convert --in-place`` writes over its input)."""
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        if path.exists():
+            os.chmod(temporary, path.stat().st_mode & 0o7777)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
 @app.command()
 def convert(
     file: Annotated[Path, typer.Argument(help="A tree file.")],
@@ -153,18 +178,43 @@ def convert(
         TreeFormat | None, typer.Option("--to", help="Target format (default: from -o).")
     ] = None,
     out: Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")] = None,
+    in_place: Annotated[
+        bool,
+        typer.Option(
+            "--in-place", help="Allow writing over the input (without -o: rewrite the input)."
+        ),
+    ] = False,
 ) -> None:
-    """Convert between YAML and BehaviorTree.CPP XML without loss (includes are inlined)."""
+    """Convert between YAML and BehaviorTree.CPP XML without loss (includes are inlined).
+
+    The output never replaces a file the tree was read from unless --in-place is given."""
     from mdrlbt.dsl.convert import write_document
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.dsl.loader import tree_format
 
+    if in_place and out is None:
+        out = file
     target = to.value if to is not None else tree_format(str(out)) if out is not None else None
     if target is None:
         raise typer.BadParameter(
             "give --to yaml or --to xml (or -o with a .yaml/.xml name)", param_hint="--to"
         )
     doc = _load(file)
+    if out is not None:
+        sources = [str(file), *doc.includes]
+        overwritten = next((source for source in sources if _same_file(out, source)), None)
+        if overwritten is not None and not in_place:
+            raise typer.BadParameter(
+                f"{out} is the input file {overwritten}; pass --in-place to write over it",
+                param_hint="-o",
+            )
+        written_format = tree_format(str(out))
+        if overwritten is not None and written_format not in (None, target):
+            raise typer.BadParameter(
+                f"the name {out} says {written_format.upper()}: --in-place would write "
+                f"{target.upper()} into it",
+                param_hint="--to",
+            )
     try:
         text = write_document(doc, target)
     except DiagnosticError as error:
@@ -173,7 +223,7 @@ def convert(
     if out is None:
         typer.echo(text, nl=False)
     else:
-        out.write_text(text, encoding="utf-8")
+        _write_atomically(out.resolve() if out.is_symlink() else out, text)
 
 
 @app.command()

@@ -20,6 +20,21 @@ END_COMMENTS = "#end"
 """The key of ``TreeDocument.comments`` for comments after everything else in a file."""
 
 
+class ProcessingInstruction(str):
+    """An XML processing instruction (``<?xml-stylesheet href="t.xsl"?>``) kept among the
+    comments: its text is the instruction as written, so a YAML file shows it as a comment,
+    and the XML writer writes it back as an instruction."""
+
+    target: str
+    data: str
+
+    @classmethod
+    def of(cls, target: str, data: str) -> ProcessingInstruction:
+        made = cls(f"<?{target} {data}?>" if data else f"<?{target}?>")
+        made.target, made.data = target, data
+        return made
+
+
 @dataclass(slots=True)
 class Attribute:
     """An attribute's value as text, where its name is (``pos``) and where its value's text
@@ -65,6 +80,9 @@ class NodeDoc:
     comments: list[str] = field(default_factory=list)
     """Comment lines written before the node or beside it and its attributes, without the
     ``#`` (or ``<!--``/``-->``) and one space after it."""
+    after_comments: list[str] = field(default_factory=list)
+    """Comment lines written after the node, where nothing follows before its parent ends
+    (XML comments after a last child); writers put them right after the node."""
 
     def attr(self, name: str) -> str | None:
         found = self.attrs.get(name)

@@ -26,7 +26,8 @@ inside the directory of the file given on the command line (or ``include_root``)
 included twice is read once; an include cycle is reported at the include that closes it.
 
 Comments: those before an element (:mod:`mdrlbt.dsl.xml_reader`) go to the node it is, to
-the root node of a ``<BehaviorTree>``, to the brain of a ``<Brain>`` (with those inside
+the root node of a ``<BehaviorTree>`` (those after a node's last child, to that child's
+``after_comments``), to the brain of a ``<Brain>`` (with those inside
 it), to ``TreeDocument.comments`` under ``mdrlbt`` for ``<root>``, ``brains`` for
 ``<Brains>`` and ``node_models`` for ``<TreeNodesModel>`` (with those inside it). Comments
 at an ``<include>`` are dropped.
@@ -289,7 +290,7 @@ class _XmlLoader:
         node = self.node(element.children[0])
         if node is not None:
             node.comments[:0] = element.comments
-            node.comments.extend(element.end_comments)
+            node.after_comments.extend(element.end_comments)
             self.doc.trees[tree_id] = node
 
     def node(self, element: XElement) -> NodeDoc | None:
@@ -309,12 +310,15 @@ class _XmlLoader:
             kind = id_attr.value
         if self.name_ok(kind, element.pos, "node kind") is None:
             return None
-        node = NodeDoc(kind=kind, pos=element.pos, comments=element.comments + element.end_comments)
+        node = NodeDoc(kind=kind, pos=element.pos, comments=list(element.comments))
         for name, attr in attrs.items():
             if self.name_ok(name, attr.pos, "attribute") is not None:
                 node.attrs[name] = Attribute(attr.value, attr.pos, attr.value_pos, attr.anchors)
         children = (self.node(child) for child in element.children)
         node.children = [child for child in children if child is not None]
+        # comments after the last child stay after it (inside a leaf: after the leaf)
+        last = node.children[-1] if node.children else node
+        last.after_comments.extend(element.end_comments)
         return node
 
     def name_ok(self, name: str, pos: SourcePos, what: str) -> str | None:

@@ -10,13 +10,16 @@ text, so a diagnostic about an attribute points at the attribute itself. Where a
 text differs from the value (``&amp;``, ``&#10;``), every character is mapped back to the
 source (:mod:`mdrlbt.dsl.value_map`).
 
-Comments (``<!-- ... -->``) are kept with the element that follows them; comments after
-the last child of an element are kept as its ``end_comments``.
+Comments (``<!-- ... -->``) and processing instructions (``<?target data?>``, kept as
+:class:`~mdrlbt.dsl.model.ProcessingInstruction` among the comments) are kept with the
+element that follows them; those after the last child of an element are kept as its
+``end_comments``.
 """
 
 from __future__ import annotations
 
 import re
+import textwrap
 import xml.sax
 import xml.sax.handler
 from dataclasses import dataclass, field
@@ -25,6 +28,7 @@ from defusedxml.common import DefusedXmlException, DTDForbidden
 from defusedxml.expatreader import DefusedExpatParser
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
+from mdrlbt.dsl.model import ProcessingInstruction
 from mdrlbt.dsl.source import SourceText
 from mdrlbt.dsl.value_map import Anchors, value_positions, xml_value_offsets
 
@@ -123,8 +127,10 @@ class _Handler(xml.sax.handler.ContentHandler):
         element.end_comments, self.pending_comments = self.pending_comments, []
 
     def comment(self, content: str) -> None:
-        lines = [line.strip() for line in content.strip().splitlines()]
-        self.pending_comments.extend(lines or [""])
+        self.pending_comments.extend(comment_lines(content))
+
+    def processingInstruction(self, target: str, data: str) -> None:  # noqa: N802
+        self.pending_comments.append(ProcessingInstruction.of(target, data))
 
     def startDTD(self, name: str, public_id: str | None, system_id: str | None) -> None:  # noqa: N802
         pass
@@ -144,6 +150,21 @@ class _Handler(xml.sax.handler.ContentHandler):
             if element.text_pos is None and content.strip():
                 element.text_pos = self.here()
             element.text += content
+
+
+def comment_lines(content: str) -> list[str]:
+    """The lines of a comment's text: one space after ``<!--`` and before ``-->`` dropped,
+    the indentation the lines after the first share removed, the rest of every line's
+    leading spaces kept (``<!--   indented -->`` stays indented)."""
+    lines = [line.rstrip() for line in content.split("\n")]
+    lines[0] = lines[0][1:] if lines[0].startswith(" ") else lines[0]
+    rest = textwrap.dedent("\n".join(lines[1:])).split("\n") if len(lines) > 1 else []
+    found = [lines[0], *rest]
+    while len(found) > 1 and not found[0].strip():
+        found.pop(0)
+    while len(found) > 1 and not found[-1].strip():
+        found.pop()
+    return found
 
 
 def nested_comments(element: XElement) -> list[str]:

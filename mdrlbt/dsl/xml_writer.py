@@ -3,14 +3,21 @@
 Every node is written as ``<Kind .../>`` (BT.CPP accepts the ID as element name), trees in
 document order with the main tree first, then the brains and the node models. A document
 read from several files is written as one file. Comments are written as ``<!-- ... -->``
-before what they belong to (a file's top-level comments before ``<root>``).
+before what they belong to (a file's top-level comments before ``<root>``), a node's
+``after_comments`` after it, processing instructions as themselves.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from mdrlbt.dsl.model import END_COMMENTS, FORMAT_VERSION, NodeDoc, TreeDocument
+from mdrlbt.dsl.model import (
+    END_COMMENTS,
+    FORMAT_VERSION,
+    NodeDoc,
+    ProcessingInstruction,
+    TreeDocument,
+)
 from mdrlbt.dsl.xml_brains import BRAIN_ID, BrainWriteError, split_settings
 
 INDENT = "  "
@@ -47,7 +54,11 @@ def xml_comment(text: str) -> str:
 
 
 def _comments(comments: list[str], depth: int, lines: list[str]) -> None:
-    lines.extend(INDENT * depth + xml_comment(text) for text in comments)
+    """Comments, and processing instructions as themselves."""
+    lines.extend(
+        INDENT * depth + (text if isinstance(text, ProcessingInstruction) else xml_comment(text))
+        for text in comments
+    )
 
 
 def _attrs(pairs: list[tuple[str, str]]) -> str:
@@ -60,11 +71,12 @@ def _write_node(node: NodeDoc, depth: int, lines: list[str]) -> None:
     attrs = _attrs([(name, attr.value) for name, attr in node.attrs.items()])
     if not node.children:
         lines.append(f"{pad}<{node.kind}{attrs}/>")
-        return
-    lines.append(f"{pad}<{node.kind}{attrs}>")
-    for child in node.children:
-        _write_node(child, depth + 1, lines)
-    lines.append(f"{pad}</{node.kind}>")
+    else:
+        lines.append(f"{pad}<{node.kind}{attrs}>")
+        for child in node.children:
+            _write_node(child, depth + 1, lines)
+        lines.append(f"{pad}</{node.kind}>")
+    _comments(node.after_comments, depth, lines)
 
 
 def _write_settings(

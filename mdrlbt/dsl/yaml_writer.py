@@ -83,6 +83,7 @@ def _write_node(node: NodeDoc, column: int, lines: list[str], decorators: Collec
             lines.extend(nested)
         else:
             lines.append(f"{pad}child: {head}")
+        lines.extend(comment_lines(child.after_comments, column + 4))
     elif node.children:
         lines.append(f"{pad}children:")
         for child in node.children:
@@ -91,6 +92,7 @@ def _write_node(node: NodeDoc, column: int, lines: list[str], decorators: Collec
             lines.extend(comment_lines(child.comments, column + 4))
             lines.append(f"{pad}{INDENT}- {head}")
             lines.extend(nested)
+            lines.extend(comment_lines(child.after_comments, column + 4))
     return f"{write_text(node.kind)}:"
 
 
@@ -134,6 +136,7 @@ def _write_tree(tree: NodeDoc, column: int, lines: list[str], decorators: Collec
     lines.extend(comment_lines(tree.comments, column))
     lines.append(" " * column + head)
     lines.extend(nested)
+    lines.extend(comment_lines(tree.after_comments, column))
 
 
 def write_yaml(doc: TreeDocument) -> str:

@@ -101,10 +101,11 @@ def test_xml_comments_are_read_and_written(tmp_path: Path) -> None:
     )
     doc = load(tmp_path, "c.xml", text)
     assert node_comments(doc) == [
-        ("Sequence", ["last", "two lines"]),
+        ("Sequence", []),
         ("AlwaysSuccess", ["first"]),
         ("AlwaysFailure", ["a - b"]),
     ]
+    assert doc.root.children[1].after_comments == ["last", "two lines"]
     doc.root.children[1].comments = ["a -- b-"]
     assert "      <!-- a - - b- -->" in write_document(doc, "xml").splitlines()
 
