@@ -50,8 +50,8 @@ DIAGNOSTIC_LABELS = {
 
 
 class ProgressView:
-    """A rich progress display, shown from the first log row on: one bar for the run and
-    one line per brain."""
+    """A rich progress display, shown from the first log row on: one bar for the run, one
+    line per brain with its two main diagnostics, and the hints printed above them."""
 
     def __init__(self) -> None:
         self.display: RichProgress | None = None
@@ -84,6 +84,9 @@ class ProgressView:
                 f"updates {brain.updates}{diagnostics}"
             )
             display.update(task, completed=brain.steps, info=info)
+        for hint in progress.hints:
+            # above the live bars, one line each however wide the terminal
+            display.console.print(hint, soft_wrap=True, markup=False, highlight=False)
 
     def close(self) -> None:
         if self.display is not None:

@@ -36,7 +36,8 @@ from mdrlbt.learning.checkpoints import (
 )
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.training.metrics import EpisodeTally, MetricsLog, headline_of
+from mdrlbt.training.hints import BrainColumns, HintWatch
+from mdrlbt.training.metrics import EpisodeTally, MetricsLog, diagnostics_of, headline_of
 from mdrlbt.training.run_dir import RunDirError, prepare_run_dir, read_config, write_config
 from mdrlbt.training.setup import Prepared, prepare, start_session
 
@@ -73,6 +74,8 @@ class Progress:
     time_mean: float
     steps_per_second: float
     brains: tuple[BrainProgress, ...] = ()
+    hints: tuple[str, ...] = ()
+    """Hints due at this row (``hints.HintWatch``): brains that have not improved yet."""
 
 
 @dataclass(frozen=True)
@@ -165,6 +168,7 @@ def train(
         run_dir, list(session.brains.values()), resume_from is not None, runner.total_steps
     )
     tally = EpisodeTally(total=episodes)
+    watch = HintWatch([_columns(brain) for brain in metrics.brains], steps, runner.total_steps)
     next_log = (runner.total_steps // log_every + 1) * log_every
     next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}
@@ -178,23 +182,25 @@ def train(
             if runner.total_steps >= next_log:
                 next_log += log_every
                 row = metrics.write(runner.total_steps, tally)
+                hints = watch.observe(row)
                 if progress is not None:
-                    progress(_progress(row, steps, metrics.brains))
+                    progress(_progress(row, steps, metrics.brains, hints))
             if runner.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
                 last = _checkpoint(session, prepared, run_dir, tally.total)
     logged = row["steps"] if row else started
     if runner.total_steps > logged:
         row = metrics.write(runner.total_steps, tally)
+        hints = watch.observe(row)
         if progress is not None:
-            progress(_progress(row, steps, metrics.brains))
+            progress(_progress(row, steps, metrics.brains, hints))
     if last is None or last != checkpoint_path(run_dir, runner.total_steps):
         last = _checkpoint(session, prepared, run_dir, tally.total)
     metrics.close()
     return RunResult(run_dir, runner.total_steps, tally.total, last, stop.requested, row)
 
 
-def _progress(row: dict[str, float], total: int, brains: list[Brain]) -> Progress:
+def _progress(row: dict[str, float], total: int, brains: list[Brain], hints: list[str]) -> Progress:
     return Progress(
         int(row["steps"]),
         total,
@@ -212,7 +218,14 @@ def _progress(row: dict[str, float], total: int, brains: list[Brain]) -> Progres
             )
             for brain in brains
         ),
+        tuple(hints),
     )
+
+
+def _columns(brain: Brain) -> BrainColumns:
+    settings = brain.settings
+    normalize = settings.network_settings.normalize
+    return BrainColumns(brain.name, settings.algorithm, diagnostics_of(brain), normalize)
 
 
 def _config(prepared: Prepared, seed: int, n_envs: int, every: int, log: int) -> dict:
