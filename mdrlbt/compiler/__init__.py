@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from mdrlbt.bt.registry import Registry, default_registry
 from mdrlbt.compiler.blueprint import Blueprint
-from mdrlbt.compiler.brain_checks import check_brains
+from mdrlbt.compiler.brain_checks import check_brains, check_learning_constants
 from mdrlbt.compiler.build import build_blueprint
 from mdrlbt.compiler.context import CheckContext
 from mdrlbt.compiler.drive_checks import check_concurrent_drivers
@@ -39,6 +39,7 @@ DOCUMENT_CHECKS = (
     check_subtree_ids,
     check_subtree_recursion,
     check_brains,
+    check_learning_constants,
     check_concurrent_drivers,
     check_endless_loops,
 )

@@ -98,6 +98,23 @@ class _Use:
         return f"{self.node.kind} (actions: the brain's 'actions')"
 
 
+def check_learning_constants(ctx: CheckContext) -> None:
+    """Learning nodes read their settings once, when the tree is built: every port but
+    ``name`` must hold a value, not a blackboard entry."""
+    for _tree_id, node in ctx.nodes():
+        node_type = ctx.node_type(node.kind)
+        if node_type is None or not node_type.learning:
+            continue
+        for name, attribute in node.attrs.items():
+            if name not in ("name", "brain") and blackboard_key(attribute.value) is not None:
+                ctx.error(
+                    attribute.pos,
+                    f"{node.kind}: port '{name}' must be a value, not a blackboard entry",
+                    "learning nodes read their settings once, when the tree is built",
+                    "learning.constant",
+                )
+
+
 def check_brains(ctx: CheckContext) -> None:
     settings_by_name: dict[str, BrainSettings] = {}
     for name, brain in ctx.doc.brains.items():

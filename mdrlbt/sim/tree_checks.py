@@ -181,6 +181,31 @@ def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic
     return problems
 
 
+NAVIGATING_KINDS = ("MoveTo", "SetNearest")
+"""Scenario nodes that find paths on the navigation grid and steer with the move4 actions."""
+
+
+def check_navigation_actions(doc: TreeDocument) -> list[Diagnostic]:
+    """Path-finding nodes steer with the four discrete moves: a tree whose brains act
+    continuously (``thrust_turn``) has no navigator for them."""
+    continuous = [
+        name for name, brain in doc.brains.items() if brain.settings.get("actions") == "thrust_turn"
+    ]
+    if not continuous:
+        return []
+    return [
+        Diagnostic(
+            node.pos,
+            f"{node.kind} steers with the move4 actions, but brain '{continuous[0]}' acts in "
+            "thrust_turn: the tree's actions are all of one space",
+            f"give brain '{continuous[0]}' 'actions: move4', or leave {node.kind} out",
+            code="scenario-actions",
+        )
+        for node in _nodes(doc)
+        if node.kind in NAVIGATING_KINDS
+    ]
+
+
 def scenario_task_file(doc: TreeDocument) -> Path:
     """The task file of the scenario ``doc`` names: a built-in scenario's name, or a path
     read from the tree file's folder (as includes are). ``DiagnosticError`` at the
@@ -206,6 +231,7 @@ def scenario_checks(doc: TreeDocument) -> list[Diagnostic]:
         return list(error.diagnostics)
     names = NameTable.of(task.config)
     found = check_scenario_names(doc, names, names.scenario) + check_learning_names(doc, names)
+    found += check_navigation_actions(doc)
     found += memory_problems(doc, brain_shapes(doc, task.config), n_envs=0)
     in_tree = sorted(found, key=lambda d: (d.pos.file, d.pos.line, d.pos.column))
     return scene_text_problems(task) + in_tree

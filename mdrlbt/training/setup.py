@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.bt.ports import blackboard_key
 from mdrlbt.bt.registry import Registry, default_registry
 from mdrlbt.compiler import Blueprint, compile_tree
 from mdrlbt.compiler.memory_checks import BrainShape, memory_problems
@@ -26,6 +25,7 @@ from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
 from mdrlbt.rl.transitions import ActionSpace
+from mdrlbt.sim.tree_checks import NAVIGATING_KINDS
 from mdrlbt.training.sim_binding import ACTION_SPACES, GoalFactory, ObserverCache, SimWorld
 
 TARGETED_GOALS = ("reach", "task", "hold")
@@ -109,13 +109,18 @@ def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[
 
 def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file."""
-    from mdrlbt.sim.tree_checks import check_scenario_names, scenario_task_file
+    from mdrlbt.sim.tree_checks import (
+        check_navigation_actions,
+        check_scenario_names,
+        scenario_task_file,
+    )
     from mdrlbt.sim.world import World
 
     doc = load_document(str(tree_path))
     blueprint = compile_tree(doc, learning_registry())
     sim = SimWorld(World(scenario_task_file(doc), n_envs, seed=seed))
     problems = check_scenario_names(doc, sim.world.rules, sim.world.config.scenario)
+    problems += check_navigation_actions(doc)
     if problems:
         raise DiagnosticError(problems)
     check_learning_nodes(doc, sim)
@@ -138,26 +143,14 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
 
 
 def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:
-    """Learning nodes take their settings as values (not blackboard entries), and every
-    ``Learn`` node's goal must be one the scenario has."""
+    """Every ``Learn`` node's goal must be one the scenario has (that learning nodes take
+    values, not blackboard entries, the compiler checks)."""
     goals = GoalFactory(sim)
     problems: list[Diagnostic] = []
     stack = list(doc.trees.values())
     while stack:
         node = stack.pop()
         stack.extend(node.children)
-        if node.kind not in LEARNING_CLASSES:
-            continue
-        for name, attribute in node.attrs.items():
-            if name != "name" and blackboard_key(attribute.value) is not None:
-                problems.append(
-                    Diagnostic(
-                        attribute.pos,
-                        f"{node.kind}: port '{name}' must be a value, not a blackboard entry",
-                        "learning nodes read their settings once, when the tree is built",
-                        "learning.constant",
-                    )
-                )
         if node.kind != "Learn":
             continue
         predicate, target = node.attr("goal") or "", node.attr("target") or ""
@@ -169,10 +162,6 @@ def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:
             problems.append(Diagnostic(pos, f"Learn: {error}", "", "learning.goal"))
     if problems:
         raise DiagnosticError(sorted(problems, key=lambda d: (d.pos.line, d.pos.column)))
-
-
-NAVIGATING_KINDS = frozenset({"MoveTo", "SetNearest"})
-"""Scenario nodes that find paths on the navigation grid."""
 
 
 def needs_navigator(blueprint: Blueprint) -> bool:

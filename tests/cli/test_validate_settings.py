@@ -135,3 +135,46 @@ def test_the_estimate_counts_every_column_of_the_buffers() -> None:
         store = TransitionStore(10, 77, ActionSpace(discrete=discrete, size=size))
         columns = [value for value in vars(store).values() if hasattr(value, "nbytes")]
         assert sum(column.nbytes for column in columns) == 10 * transition_bytes(77, discrete, size)
+
+
+def test_a_learning_port_holding_a_blackboard_entry_is_refused(tmp_path: Path) -> None:
+    text = TREE.replace("goal: reach, target: victim", "goal: reach, target: '{aim}'")
+    assert _validate(tmp_path, text) == (
+        2,
+        [
+            "13:42: error: Learn: port 'target' must be a value, not a blackboard entry "
+            "(learning nodes read their settings once, when the tree is built)"
+        ],
+    )
+
+
+CONTINUOUS_WITH_MOVE_TO = TREE.replace("actions: move4", "actions: thrust_turn").replace(
+    "root:\n  Learn: {brain: navigator, goal: reach, target: victim}\n",
+    "root:\n  Sequence:\n    children:\n"
+    "      - Learn: {brain: navigator, goal: reach, target: victim}\n"
+    "      - MoveTo: {object: fire}\n",
+)
+
+
+def test_move_to_beside_a_continuous_brain_is_refused(tmp_path: Path) -> None:
+    assert _validate(tmp_path, CONTINUOUS_WITH_MOVE_TO) == (
+        2,
+        [
+            "16:9: error: MoveTo steers with the move4 actions, but brain 'navigator' acts in "
+            "thrust_turn: the tree's actions are all of one space (give brain 'navigator' "
+            "'actions: move4', or leave MoveTo out)"
+        ],
+    )
+
+
+def test_train_refuses_move_to_beside_a_continuous_brain(tmp_path: Path) -> None:
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.training.setup import prepare
+
+    path = tmp_path / "t.yaml"
+    path.write_text(CONTINUOUS_WITH_MOVE_TO, encoding="utf-8")
+    with pytest.raises(DiagnosticError) as raised:
+        prepare(path, 2, 0)
+    assert [(d.code, str(d.pos)) for d in raised.value.diagnostics] == [
+        ("scenario-actions", f"{path}:16:9")
+    ]
