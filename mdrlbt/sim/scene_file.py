@@ -2,9 +2,10 @@
 of a scene, and what the world checks before MuJoCo compiles it.
 
 The file must be UTF-8 text without NUL bytes, well-formed XML (read with the same hardened
-parser as tree files: no DOCTYPE, no entities), and every ``<option timestep>`` a finite
-number of seconds above 0: MuJoCo accepts ``timestep="nan"``, and a clock that never
-advances would run an evaluation forever. Each problem names the scene file and its line.
+parser as tree files: no DOCTYPE, no entities), every ``<option timestep>`` a finite
+number of seconds above 0 (MuJoCo accepts ``timestep="nan"``, and a clock that never
+advances would run an evaluation forever), and every number of every attribute finite.
+Each problem names the scene file and its line.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.source import FileKind, read_source
-from mdrlbt.dsl.xml_reader import XElement, parse_xml
+from mdrlbt.dsl.xml_reader import XAttr, XElement, parse_xml
 from mdrlbt.sim.task_loader import LoadedTask
 
 SCENE_FILES = FileKind("a scene file", "scene files", "MJCF .xml", "an MJCF .xml file")
@@ -38,6 +39,41 @@ def timestep_problem(value: float | str, pos: SourcePos) -> Diagnostic | None:
         f"option timestep must be a finite number of seconds above 0, got {str(value)!r}",
         'e.g. <option timestep="0.02"/>',
         code="scene-timestep",
+    )
+
+
+TEXT_ATTRIBUTES = frozenset(
+    {
+        "name", "class", "childclass", "model", "prefix", "file", "content_type", "material",
+        "texture", "mesh", "hfield", "skin", "joint", "joint1", "joint2", "body", "body1",
+        "body2", "site", "site1", "site2", "geom", "geom1", "geom2", "tendon", "actuator",
+        "target", "objtype", "objname", "refname", "reftype", "key", "type", "slidersite",
+        "cranksite", "jointinparent", "user",
+    }
+)  # fmt: skip
+"""MJCF attributes that hold names or words, never numbers (a body may be named "inf")."""
+
+
+def _number(token: str) -> float | None:
+    try:
+        return float(token)
+    except ValueError:
+        return None
+
+
+def non_finite_problem(element: XElement, name: str, attribute: XAttr) -> Diagnostic | None:
+    """A diagnostic when an attribute of numbers holds ``nan``, ``inf`` or a number too
+    large for a double (``1e999``): MuJoCo accepts them and simulates nan."""
+    if name in TEXT_ATTRIBUTES:
+        return None
+    numbers = [_number(token) for token in attribute.value.split()]
+    if not numbers or None in numbers or all(math.isfinite(n) for n in numbers if n is not None):
+        return None
+    return Diagnostic(
+        attribute.value_pos or attribute.pos,
+        f"<{element.tag}> {name}={attribute.value!r} holds a number that is not finite",
+        "write finite numbers: MuJoCo would simulate nan",
+        code="scene-number",
     )
 
 
@@ -70,9 +106,11 @@ def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
     if root is None or problems:
         return problems
     for element in _elements(root):
-        attribute = element.attrs.get("timestep")
-        if element.tag == "option" and attribute is not None:
-            found = timestep_problem(attribute.value, attribute.value_pos or attribute.pos)
+        for name, attribute in element.attrs.items():
+            if element.tag == "option" and name == "timestep":
+                found = timestep_problem(attribute.value, attribute.value_pos or attribute.pos)
+            else:
+                found = non_finite_problem(element, name, attribute)
             if found is not None:
                 problems.append(found)
     return problems

@@ -206,3 +206,26 @@ def test_move_to_in_a_scene_without_walls_reaches_its_object(tmp_path: Path) -> 
     )
     summary, _ = evaluate(str(tree), episodes=4, envs=2, seed=0)
     assert summary.completion_rate == 1.0
+
+
+def test_a_non_finite_number_anywhere_in_the_scene_is_refused(tmp_path: Path) -> None:
+    folder = _copy(tmp_path / "mine")
+    scene = folder / "scene.xml"
+    _edit(
+        scene,
+        '<body name="victim" mocap="true" pos="-4 4 0.3">',
+        '<body name="victim" mocap="true" pos="-4 nan 0.3">',
+    )
+    _edit(scene, 'gravity="0 0 -9.81"', 'gravity="0 0 -1e999"')
+    tree = tmp_path / "t.yaml"
+    tree.write_text(MOVE_TO_VICTIM.format(scenario="./mine"), encoding="utf-8")
+    expected = [
+        f"{scene}:6:62: error: <option> gravity='0 0 -1e999' holds a number that is not finite "
+        "(write finite numbers: MuJoCo would simulate nan)",
+        f"{scene}:37:43: error: <body> pos='-4 nan 0.3' holds a number that is not finite "
+        "(write finite numbers: MuJoCo would simulate nan)",
+    ]
+    assert [str(d) for d in scenario_checks(load_document(str(tree)))] == expected
+    with pytest.raises(DiagnosticError) as raised:
+        World(folder, n_envs=1)
+    assert _diagnostics(raised) == expected
