@@ -107,8 +107,14 @@ def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[
     return specs
 
 
-def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
-    """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file."""
+def prepare(
+    tree_path: Path, n_envs: int, seed: int, task_file: str | Path | None = None
+) -> Prepared:
+    """Load, compile and make the world; ``DiagnosticError`` for anything wrong in the file.
+
+    ``task_file`` is the scenario's task file when it is known already (a run directory's
+    copy of the tree names its scenario as the original did, relative to the original's
+    folder: ``run_task_file``); else it is the one the tree names."""
     from mdrlbt.sim.tree_checks import (
         check_navigation_actions,
         check_scenario_names,
@@ -118,7 +124,8 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
 
     doc = load_document(str(tree_path))
     blueprint = compile_tree(doc, learning_registry())
-    sim = SimWorld(World(scenario_task_file(doc), n_envs, seed=seed))
+    scenario = Path(task_file) if task_file is not None else scenario_task_file(doc)
+    sim = SimWorld(World(scenario, n_envs, seed=seed))
     problems = check_scenario_names(doc, sim.world.rules, sim.world.config.scenario)
     problems += check_navigation_actions(doc)
     if problems:
@@ -140,6 +147,13 @@ def prepare(tree_path: Path, n_envs: int, seed: int) -> Prepared:
     if too_large:
         raise DiagnosticError(too_large)
     return Prepared(doc, blueprint, specs, sim)
+
+
+def run_task_file(config: dict) -> Path | None:
+    """The task file a run was trained in (``scenario_file`` of its config.json; runs
+    written before it was recorded name a built-in scenario or a path from the cwd)."""
+    recorded = config.get("scenario_file")
+    return Path(recorded) if isinstance(recorded, str) else None
 
 
 def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:

@@ -17,7 +17,7 @@ from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint, rest
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.run_dir import read_config
-from mdrlbt.training.setup import prepare, start_session
+from mdrlbt.training.setup import prepare, run_task_file, start_session
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class TrainedRun:
 
     def session(self, n_envs: int, seed: int, deterministic: bool = True) -> Session:
         """A session whose brains act from the trained weights and never learn."""
-        prepared = prepare(self.tree_path, n_envs, seed)
+        prepared = prepare(self.tree_path, n_envs, seed, run_task_file(self.config))
         session = start_session(prepared, seed)
         restore_brains(read_checkpoint(self.checkpoint), session.brains, self.checkpoint, False)
         for brain in session.brains.values():

@@ -39,7 +39,7 @@ from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.hints import BrainColumns, HintWatch
 from mdrlbt.training.metrics import EpisodeTally, MetricsLog, diagnostics_of, headline_of
 from mdrlbt.training.run_dir import RunDirError, prepare_run_dir, read_config, write_config
-from mdrlbt.training.setup import Prepared, prepare, start_session
+from mdrlbt.training.setup import Prepared, prepare, run_task_file, start_session
 
 DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml"
 DEFAULT_N_ENVS = 32
@@ -136,12 +136,14 @@ def train(
     used, ``CheckpointError`` for a checkpoint that cannot be read.
     """
     run_dir = Path(run_dir)
+    task_file = None
     if resume:
         config = read_config(run_dir)
+        task_file = run_task_file(config)
         tree_path, seed, n_envs = run_dir / config["tree_file"], config["seed"], config["n_envs"]
         checkpoint_every, log_every = config["checkpoint_every"], config["log_every"]
     tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
-    prepared = prepare(tree_path, n_envs, seed)
+    prepared = prepare(tree_path, n_envs, seed, task_file)
     if steps is None:
         steps = max((spec.settings.max_steps for spec in prepared.specs), default=0)
     if checkpoint_every is None:
@@ -231,6 +233,8 @@ def _columns(brain: Brain) -> BrainColumns:
 def _config(prepared: Prepared, seed: int, n_envs: int, every: int, log: int) -> dict:
     return {
         "scenario": prepared.doc.scenario,
+        # absolute: the run's copy of the tree lies elsewhere than the tree it names it from
+        "scenario_file": str(prepared.sim.world.task.path.resolve()),
         "seed": seed,
         "n_envs": n_envs,
         "checkpoint_every": every,
