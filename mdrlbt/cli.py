@@ -17,14 +17,14 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import json
-import os
 import sys
-import tempfile
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
+
+from mdrlbt.cli_files import check_output, same_file, write_output
 
 if TYPE_CHECKING:
     from mdrlbt.dsl.diagnostics import Diagnostic
@@ -142,33 +142,12 @@ def show(
 
     from mdrlbt.display import dot_graph, rich_tree
 
+    if dot is not None:
+        check_output(dot, "--dot")
     doc = _load(file)
     Console().print(rich_tree(doc))
     if dot is not None:
-        dot.write_text(dot_graph(doc), encoding="utf-8")
-
-
-def _same_file(a: Path, b: str | Path) -> bool:
-    """Whether two paths name one file (through links, ``..`` or another spelling)."""
-    try:
-        return os.path.samefile(a, b)
-    except OSError:  # one of them does not exist (yet)
-        return a.resolve() == Path(b).resolve()
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file beside it, so that a failed
-    write leaves the old file whole (``convert --in-place`` writes over its input)."""
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        if path.exists():
-            os.chmod(temporary, path.stat().st_mode & 0o7777)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        write_output(dot, dot_graph(doc))
 
 
 @app.command()
@@ -199,10 +178,12 @@ def convert(
         raise typer.BadParameter(
             "give --to yaml or --to xml (or -o with a .yaml/.xml name)", param_hint="--to"
         )
+    if out is not None:
+        check_output(out, "-o")
     doc = _load(file)
     if out is not None:
         sources = [str(file), *doc.includes]
-        overwritten = next((source for source in sources if _same_file(out, source)), None)
+        overwritten = next((source for source in sources if same_file(out, source)), None)
         if overwritten is not None and not in_place:
             raise typer.BadParameter(
                 f"{out} is the input file {overwritten}; pass --in-place to write over it",
@@ -223,7 +204,7 @@ def convert(
     if out is None:
         typer.echo(text, nl=False)
     else:
-        _write_atomically(out.resolve() if out.is_symlink() else out, text)
+        write_output(out, text)
 
 
 @app.command()
@@ -234,11 +215,13 @@ def schema(
     from mdrlbt.bt.registry import default_registry
     from mdrlbt.dsl.schema import tree_schema
 
+    if out is not None:
+        check_output(out, "-o")
     text = json.dumps(tree_schema(default_registry()), indent=2) + "\n"
     if out is None:
         typer.echo(text, nl=False)
     else:
-        out.write_text(text, encoding="utf-8")
+        write_output(out, text)
 
 
 def _blackboard_entries(entries: list[str]) -> dict[str, object]:

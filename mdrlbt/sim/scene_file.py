@@ -11,6 +11,7 @@ Each problem names the scene file and its line.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
@@ -19,6 +20,15 @@ from mdrlbt.dsl.xml_reader import XAttr, XElement, parse_xml
 from mdrlbt.sim.task_loader import LoadedTask
 
 SCENE_FILES = FileKind("a scene file", "scene files", "MJCF .xml", "an MJCF .xml file")
+
+
+SCENE_START = "an MJCF scene starts with <mujoco>"
+
+
+def _for_scenes(problem: Diagnostic) -> Diagnostic:
+    """A problem the tree files' XML reader found, with its hint said of scenes."""
+    hint = SCENE_START if problem.code == "xml.empty" else problem.hint
+    return replace(problem, hint=hint.replace("tree files", "scene files"))
 
 
 def scene_path(loaded: LoadedTask) -> Path:
@@ -104,7 +114,16 @@ def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
         return list(error.diagnostics)
     root, problems = parse_xml(source)
     if root is None or problems:
-        return problems
+        return [_for_scenes(problem) for problem in problems]
+    if root.tag != "mujoco":
+        return [
+            Diagnostic(
+                root.pos,
+                f"the document element is <{root.tag}>",
+                SCENE_START,
+                code="scene-root",
+            )
+        ]
     for element in _elements(root):
         for name, attribute in element.attrs.items():
             if element.tag == "option" and name == "timestep":

@@ -136,7 +136,8 @@ class RaySpec(Strict):
     ``-max_ray_degrees`` to ``+max_ray_degrees`` about the heading, ordered as ML-Agents orders
     them (from one side to the other, the centre ray in the middle)."""
 
-    rays_per_direction: Annotated[int, Field(ge=0)] = 5
+    rays_per_direction: Annotated[int, Field(ge=0, le=50)] = 5
+    """At most 50, as ML-Agents' RayPerceptionSensor allows (each ray is cast every step)."""
     max_ray_degrees: Annotated[float, Field(ge=0, le=180)] = 70.0
     length: PositiveFloat = 12.0
     height: float = 0.3

@@ -138,3 +138,27 @@ def test_in_place_does_not_write_another_format_into_the_input(tmp_path: Path) -
     assert code == 2
     assert f"the name {path} says XML: --in-place would write YAML into it" in error
     assert path.read_text(encoding="utf-8") == COMMENTED_XML
+
+
+@pytest.mark.parametrize("command", ["convert", "schema", "show"])
+@pytest.mark.parametrize("where", ["directory", "missing-folder"])
+def test_an_output_that_cannot_be_written_is_a_usage_error_before_any_work(
+    tmp_path: Path, command: str, where: str
+) -> None:
+    source = _file(tmp_path, "c.xml", COMMENTED_XML)
+    out = tmp_path if where == "directory" else tmp_path / "missing" / "out.yaml"
+    option = "--dot" if command == "show" else "-o"
+    args = {
+        "convert": ["convert", str(source), "--to", "yaml"],
+        "schema": ["schema"],
+        "show": ["show", str(source)],
+    }
+    code, error = _usage_error([*args[command], option, str(out)])
+    expected = (
+        f"{out} is a directory; give a file name"
+        if where == "directory"
+        else f"folder {out.parent} does not exist"
+    )
+    assert code == 2
+    assert f"Invalid value for {option}: {expected}" in error
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.xml"]

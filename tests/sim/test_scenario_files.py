@@ -229,3 +229,38 @@ def test_a_non_finite_number_anywhere_in_the_scene_is_refused(tmp_path: Path) ->
     with pytest.raises(DiagnosticError) as raised:
         World(folder, n_envs=1)
     assert _diagnostics(raised) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("", "1:1: error: empty file (an MJCF scene starts with <mujoco>)"),
+        (
+            '<root BTCPP_format="4"/>\n',
+            "1:1: error: the document element is <root> (an MJCF scene starts with <mujoco>)",
+        ),
+        (
+            '<!DOCTYPE m [<!ENTITY a "b">]>\n<mujoco/>\n',
+            "1:1: error: a <!DOCTYPE> is not allowed (scene files cannot declare entities or "
+            "load external files; remove the DOCTYPE)",
+        ),
+    ],
+    ids=["empty", "not-mjcf", "doctype"],
+)
+def test_a_scene_that_is_not_mjcf_is_a_diagnostic(tmp_path: Path, text: str, expected: str) -> None:
+    folder = _copy(tmp_path / "mine")
+    scene = folder / "scene.xml"
+    scene.write_text(text, encoding="utf-8")
+    with pytest.raises(DiagnosticError) as raised:
+        World(folder, n_envs=1)
+    assert _diagnostics(raised) == [f"{scene}:{expected}"]
+
+
+def test_a_ray_fan_larger_than_ml_agents_allows_is_refused(tmp_path: Path) -> None:
+    task = _copy(tmp_path / "mine") / "task.yaml"
+    _edit(task, "rays_per_direction: 5", "rays_per_direction: 100000000")
+    with pytest.raises(DiagnosticError) as raised:
+        load_task(task)
+    assert _diagnostics(raised) == [
+        f"{task}:34:23: error: rays.rays_per_direction: Input should be less than or equal to 50"
+    ]

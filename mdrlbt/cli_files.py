@@ -1,0 +1,58 @@
+"""Output files of the ``mdrlbt`` commands: checked before any work, written whole.
+
+A path that cannot be written (a directory, a folder that does not exist) is a usage error
+before the command starts; a write that fails midway leaves the old file whole (the text
+goes to a temporary file beside it first), and is one line with exit code 2.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import typer
+
+EXIT_INVALID = 2  # as mdrlbt.cli's; the exit-code module will be their one home
+
+
+def same_file(a: Path, b: str | Path) -> bool:
+    """Whether two paths name one file (through links, ``..`` or another spelling)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return a.resolve() == Path(b).resolve()
+
+
+def check_output(path: Path, option: str) -> None:
+    """A usage error, before any work, for an output path that cannot be written."""
+    if path.is_dir():
+        raise typer.BadParameter(f"{path} is a directory; give a file name", param_hint=option)
+    folder = path.parent
+    if not folder.is_dir():
+        raise typer.BadParameter(f"folder {folder} does not exist", param_hint=option)
+    if not os.access(path if path.exists() else folder, os.W_OK):
+        raise typer.BadParameter(f"{path} cannot be written (permission)", param_hint=option)
+
+
+def write_output(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file beside it, so that a failed
+    write leaves the old file whole (``convert --in-place`` writes over its input); a
+    failure is one line and exit code 2."""
+    target = path.resolve() if path.is_symlink() else path
+    try:
+        handle, temporary = tempfile.mkstemp(
+            dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
+        )
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                stream.write(text)
+            if target.exists():
+                os.chmod(temporary, target.stat().st_mode & 0o7777)
+            os.replace(temporary, target)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+    except OSError as error:
+        typer.echo(f"mdrlbt: error: cannot write {path}: {error.strerror or error}", err=True)
+        raise typer.Exit(EXIT_INVALID) from None
