@@ -1,5 +1,6 @@
 """Checks on brains and the learning nodes that use them: settings valid for
-``BrainSettings`` (and its algorithm's hyperparameters), every ``brain`` port names a brain,
+``BrainSettings`` (and its algorithm's hyperparameters) and none that would have no effect
+(``inactive_settings``), every ``brain`` port names a brain,
 and every node sharing a brain agrees on its action space.
 
 Action spaces: a ``Learn`` node acts in its brain's ``actions`` space (which the brain must
@@ -17,7 +18,12 @@ from mdrlbt.bt.registry import Category
 from mdrlbt.compiler.context import CheckContext, did_you_mean
 from mdrlbt.dsl.diagnostics import SourcePos
 from mdrlbt.dsl.model import BrainDoc, NodeDoc
-from mdrlbt.rl.config import BrainSettings, PPOHyperparameters, SACHyperparameters
+from mdrlbt.rl.config import (
+    BrainSettings,
+    PPOHyperparameters,
+    SACHyperparameters,
+    inactive_settings,
+)
 
 
 def _key_pos(brain: BrainDoc, dotted: str) -> SourcePos:
@@ -125,6 +131,8 @@ def check_brains(ctx: CheckContext) -> None:
             continue
         if _check_hyperparameters(ctx, brain, settings):
             settings_by_name[name] = settings
+            for key, problem, fix in inactive_settings(settings):
+                ctx.error(_key_pos(brain, key), f"brain '{name}': {problem}", fix, "brain.inactive")
 
     first_use: dict[str, _Use] = {}
     for _tree_id, node in ctx.nodes():

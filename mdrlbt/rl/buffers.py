@@ -111,6 +111,26 @@ def generalized_advantages(
     return advantages, advantages + values
 
 
+def horizon_cuts(
+    slots: np.ndarray, ended: np.ndarray, horizon: int, row_bounds: np.ndarray
+) -> np.ndarray:
+    """The transitions after which ML-Agents' ``time_horizon`` cuts a slot's trajectory: the
+    ``horizon``-th of each segment, counted per slot from the buffer's start, an episode's
+    end (``ended``) or the previous cut. GAE treats them as truncated (it bootstraps from
+    V(s') and looks no further). Rows are as in ``generalized_advantages``."""
+    unique_slots, dense_slot = np.unique(slots, return_inverse=True)
+    length = np.zeros(unique_slots.shape[0], dtype=np.int64)
+    cuts = np.zeros(slots.shape[0], dtype=bool)
+    for row in range(len(row_bounds) - 1):
+        rows = slice(int(row_bounds[row]), int(row_bounds[row + 1]))
+        owner = dense_slot[rows]
+        length[owner] += 1
+        cut = length[owner] >= horizon
+        cuts[rows] = cut
+        length[owner[cut | ended[rows]]] = 0
+    return cuts
+
+
 class ReplayBuffer(TransitionStore):
     """Circular replay memory for SAC; sampling draws indices from a seeded numpy generator."""
 

@@ -47,8 +47,12 @@ class SACHyperparameters(Strict):
     tau: Annotated[float, Field(gt=0, le=1)] = 0.005
     steps_per_update: Annotated[float, Field(gt=0)] = 1.0
     init_entcoef: Annotated[float, Field(gt=0)] = 1.0
-    reward_signal_steps_per_update: Annotated[float, Field(gt=0)] = 1.0
-    """Accepted for ML-Agents compatibility; reward signals update at every gradient step."""
+    reward_signal_steps_per_update: Annotated[float, Field(gt=0)] | None = None
+    """ML-Agents' meaning: one update of the curiosity/RND networks every this many recorded
+    steps, each on its own minibatch sampled from the replay buffer (ML-Agents' default is
+    ``steps_per_update``). Unset (``None``), each gradient step also updates them on its own
+    minibatch, which is that default. Refused without a curiosity or rnd signal, where it
+    would do nothing (``inactive_settings``)."""
     save_replay_buffer: bool = False
     target_entropy_scale: Annotated[float, Field(gt=0)] = 0.98
     """Not an ML-Agents key: discrete SAC's target entropy is this scale times log|A|
@@ -115,9 +119,13 @@ class BrainSettings(Strict):
     network_settings: NetworkSettings = NetworkSettings()
     reward_signals: RewardSignals = RewardSignals()
     rewards: NodeRewards = NodeRewards()
-    time_horizon: Annotated[int, Field(gt=0)] = 64
-    """Accepted for ML-Agents compatibility. PPO here cuts every slot's trajectory where the
-    buffer ends and bootstraps it from V(s'), so no separate horizon is needed."""
+    time_horizon: Annotated[int, Field(gt=0)] | None = None
+    """ML-Agents' meaning, for PPO: every slot's trajectory is cut after this many decisions
+    (counted from its episode's start or its last cut) and bootstrapped from V(s') there, so
+    GAE never looks further ahead. Unset (``None``, not ML-Agents' 64), trajectories are cut
+    only where the rollout buffer ends, as before the setting acted; every cut also happens
+    there. Refused with SAC (``inactive_settings``): its one-step targets follow no
+    trajectory (ML-Agents' SAC uses it only to batch experiences into the replay buffer)."""
     max_steps: Annotated[int, Field(gt=0)] = 500000
     init_from: str | None = None
     frozen: bool = False
@@ -131,3 +139,35 @@ class BrainSettings(Strict):
 
     def typed_hyperparameters(self) -> PPOHyperparameters | SACHyperparameters:
         return self.ppo() if self.algorithm == "ppo" else self.sac()
+
+
+def inactive_settings(settings: BrainSettings) -> list[tuple[str, str, str]]:
+    """Settings given that would have no effect: (dotted key, what is wrong, what to do).
+    ``mdrlbt validate`` reports them at their key; building a learner refuses them."""
+    found: list[tuple[str, str, str]] = []
+    if settings.algorithm == "sac" and settings.time_horizon is not None:
+        found.append(
+            (
+                "time_horizon",
+                "time_horizon has no effect with algorithm 'sac': its one-step targets follow "
+                "no trajectory",
+                "remove it: it only cuts PPO's advantage estimates",
+            )
+        )
+    rate = settings.hyperparameters.get("reward_signal_steps_per_update")
+    signals = settings.reward_signals
+    if (
+        settings.algorithm == "sac"
+        and rate is not None
+        and signals.curiosity is None
+        and signals.rnd is None
+    ):
+        found.append(
+            (
+                "hyperparameters.reward_signal_steps_per_update",
+                "reward_signal_steps_per_update has no effect without a curiosity or rnd "
+                "reward signal",
+                "add reward_signals.curiosity or reward_signals.rnd, or remove it",
+            )
+        )
+    return found

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.config import BrainSettings, inactive_settings
 from mdrlbt.rl.ppo import PPO
 from mdrlbt.rl.sac import SAC
 from mdrlbt.rl.sac_discrete import DiscreteSAC
@@ -19,7 +19,11 @@ def make_learner(
 
     ``max_batch`` bounds how many transitions one ``record`` call may bring (PPO's slack).
     Building a learner limits BLAS to one thread for the whole process (see ``threads``).
+    Settings that would have no effect (``config.inactive_settings``) raise ``ValueError``.
     """
+    inactive = inactive_settings(settings)
+    if inactive:
+        raise ValueError("; ".join(f"{problem} ({fix})" for _key, problem, fix in inactive))
     limit_blas_threads()
     seed = 0 if settings.seed is None else settings.seed
     if settings.algorithm == "ppo":

@@ -127,13 +127,34 @@ class OffPolicyLearner:
         return self.log_alpha.detach().exp()
 
     def _combined_rewards(self, batch: SampledBatch) -> torch.Tensor:
+        own_cadence = self.hp.reward_signal_steps_per_update is not None
         rewards = self.extrinsic_strength * batch.rewards
         for name, signal in self.signals.items():
             strength = getattr(self.settings.reward_signals, name).strength
             rewards = rewards + strength * signal.rewards(batch.obs, batch.actions, batch.next_obs)
-            loss = signal.loss(batch.obs, batch.actions, batch.next_obs)
-            self.step({name: loss}, signal.optimizer)
+            if not own_cadence:
+                loss = signal.loss(batch.obs, batch.actions, batch.next_obs)
+                self.step({name: loss}, signal.optimizer)
+        if own_cadence and self.signals:
+            self._update_signals_on_their_cadence()
         return rewards
+
+    def _update_signals_on_their_cadence(self) -> None:
+        """ML-Agents' ``reward_signal_steps_per_update``: one signal update per that many
+        recorded steps, each on a minibatch of its own. Gradient step u (``self.updates``)
+        stands for u · ``steps_per_update`` steps, so the updates due by then are counted
+        from it: no extra state to save, and a resumed run continues the same count."""
+        per_step = self.hp.steps_per_update / self.hp.reward_signal_steps_per_update
+        due = math.floor(self.updates * per_step + 1e-9)
+        due -= math.floor((self.updates - 1) * per_step + 1e-9)
+        for _ in range(due):
+            index = torch.randint(
+                0, self.buffer.size, (self.hp.batch_size,), generator=self.generator
+            ).numpy()
+            own = SampledBatch(self, index)
+            for name, signal in self.signals.items():
+                loss = signal.loss(own.obs, own.actions, own.next_obs)
+                self.step({name: loss}, signal.optimizer)
 
     def bind_actor_critic(self, actor: nn.Module, critic: TwinCritic) -> None:
         """Own the actor and the twin critic, with the critic's frozen target copy, the one

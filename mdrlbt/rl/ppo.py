@@ -7,6 +7,8 @@ Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decisi
    reward signal (extrinsic, curiosity, rnd), and the intrinsic rewards;
 2. GAE(λ) per signal with that signal's discount γ^k per transition (SMDP steps), advantages
    summed over signals, normalized over the buffer; intrinsic signals are non-episodic;
+   chains are cut (and bootstrapped) where the buffer ends and, with ``time_horizon``,
+   every ``time_horizon`` decisions of a slot (``buffers.horizon_cuts``);
 3. ``num_epoch`` passes of minibatches of the clipped surrogate
    L = −min(ρA, clip(ρ, 1±ε)A) + ½ Σ_signals (V − R)² − β H(π), with ρ = π/π_old,
    optional value clipping, gradient-norm clipping and ML-Agents' linear schedules;
@@ -27,7 +29,7 @@ import torch
 from torch import nn
 
 from mdrlbt.rl.adam_step import fused_adam_step
-from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages
+from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages, horizon_cuts
 from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
 from mdrlbt.rl.flat_gradients import FlatGradients
@@ -157,6 +159,11 @@ class PPO:
                 self.signal_reward_means[name] = float(rewards[-1].mean())
         bounds = np.asarray(buf.row_bounds)
         terminated, truncated = buf.terminated[:size], buf.truncated[:size]
+        horizon = self.settings.time_horizon
+        if horizon is not None:
+            episode_ended = terminated | truncated
+            cuts = horizon_cuts(buf.slots[:size], episode_ended, horizon, bounds)
+            truncated = truncated | cuts
         # Intrinsic returns are not episodic (Burda et al. 2018, section 2.3): an episode's end
         # only cuts the chain and bootstraps, so reaching a goal does not cost curiosity reward.
         no_termination, ended = np.zeros_like(terminated), terminated | truncated
