@@ -27,10 +27,11 @@ from mdrlbt.learning.observers import Observer
 from mdrlbt.learning.plans import Plans
 from mdrlbt.learning.staging import Staging
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.transitions import ActionSpace
+from mdrlbt.rl.transitions import ActionSpace, Decision
 
 if TYPE_CHECKING:
     from mdrlbt.rl.driver import Learner
+    from mdrlbt.rl.sampling import ActionNoise
 
 LearnerFactory = Callable[[int, ActionSpace, int], "Learner"]
 """Builds the learner of a brain from (observation size, action space, largest batch)."""
@@ -77,6 +78,9 @@ class Brain:
         self.learner: Learner | None = None
         self.learning = not settings.frozen
         self.deterministic = False
+        self.action_noise: Callable[[np.ndarray], ActionNoise] | None = None
+        """Noise of a batch of requests from their copies (a stochastic evaluation's
+        per-episode streams); ``None``: the learner's own generator."""
         self.action_out: np.ndarray | None = None
         self.tick_id = 0
         self.updates: list[dict[str, float]] = []
@@ -234,12 +238,20 @@ class Brain:
         if slots.shape[0] == 0:
             return
         assert self.learner is not None
-        decision = self.learner.act(obs, masks, self.deterministic)
+        decision = self.act(slots, obs, masks)
         self.open(slots, obs, decision.actions, decision.log_probs, masks)
         if self.kind is BrainKind.OPTION:
             self.choice[slots] = decision.actions
         elif self.action_out is not None:
             self.action_out[self.slot_copy[slots]] = self.space.to_env(decision.actions)
+
+    def act(self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray | None) -> Decision:
+        """The learner's decisions for ``slots`` (noise from ``action_noise`` when set)."""
+        assert self.learner is not None
+        if self.action_noise is None or self.deterministic:
+            return self.learner.act(obs, masks, self.deterministic)
+        noise = self.action_noise(self.slot_copy[slots])
+        return self.learner.act(obs, masks, self.deterministic, noise=noise)
 
     def open(
         self,

@@ -41,7 +41,7 @@ class Plans:
         for position in range(int(lengths.max(initial=0))):
             live = np.flatnonzero(lengths > position)
             rows[live, world:] = mask[live]
-            decision = brain.learner.act(rows[live], mask[live], brain.deterministic)
+            decision = brain.act(slots[live], rows[live], mask[live])
             owners = slots[live]
             self.obs[owners, position] = rows[live]
             self.masks[owners, position] = mask[live]

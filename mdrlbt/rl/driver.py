@@ -16,6 +16,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
 
+from mdrlbt.rl.sampling import ActionNoise
 from mdrlbt.rl.transitions import ActionSpace, Decision, Transitions
 
 ACTION_MASK_KEY = "action_mask"
@@ -27,8 +28,15 @@ class Learner(Protocol):
     steps: int
 
     def act(
-        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
-    ) -> Decision: ...
+        self,
+        obs: np.ndarray,
+        mask: np.ndarray | None = None,
+        deterministic: bool = False,
+        noise: ActionNoise | None = None,
+    ) -> Decision:
+        """Actions for ``B`` requests; sampling noise from ``noise`` when given, else from
+        the learner's generator."""
+        ...
 
     def record(self, batch: Transitions) -> None: ...
 

@@ -37,6 +37,7 @@ from mdrlbt.rl.networks import ActorCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
 from mdrlbt.rl.reward_signals import make_reward_signals
 from mdrlbt.rl.sampling import (
+    ActionNoise,
     categorical_entropy,
     categorical_log_prob,
     check_mask,
@@ -107,7 +108,11 @@ class PPO:
 
     # -- acting -------------------------------------------------------------------------------
     def act(
-        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
+        self,
+        obs: np.ndarray,
+        mask: np.ndarray | None = None,
+        deterministic: bool = False,
+        noise: ActionNoise | None = None,
     ) -> Decision:
         """Answer ``B`` requests in one forward pass (numpy); ``mask[B, A]`` True = allowed."""
         out = self.policy(self.normalizer.normalize(obs))
@@ -118,14 +123,18 @@ class PPO:
             if deterministic:
                 actions = np.argmax(log_probs_all, axis=-1)
             else:
-                actions = numpy_gumbel_max(log_probs_all, self._uniform(out.shape))
+                uniform = self._uniform(out.shape) if noise is None else noise.uniform(out.shape)
+                actions = numpy_gumbel_max(log_probs_all, uniform)
             log_probs = np.take_along_axis(log_probs_all, actions[:, None], -1)[:, 0]
         else:
             log_std = self.log_std
             actions = out
             if not deterministic:
-                noise = torch.randn(out.shape, generator=self.generator).numpy()
-                actions = out + noise * np.exp(log_std)
+                if noise is None:
+                    normal = torch.randn(out.shape, generator=self.generator).numpy()
+                else:
+                    normal = noise.normal(out.shape).astype(np.float32)
+                actions = out + normal * np.exp(log_std)
             log_probs = numpy_gaussian_log_prob(out, log_std, actions)
         return Decision(actions, log_probs.astype(np.float32, copy=False))
 

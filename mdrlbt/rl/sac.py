@@ -20,7 +20,12 @@ import torch
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
-from mdrlbt.rl.sampling import LOG_STD_MAX, LOG_STD_MIN, squashed_gaussian_sample
+from mdrlbt.rl.sampling import (
+    LOG_STD_MAX,
+    LOG_STD_MIN,
+    ActionNoise,
+    squashed_gaussian_sample,
+)
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 
@@ -46,7 +51,11 @@ class SAC(OffPolicyLearner):
             parameter.requires_grad = enabled
 
     def act(
-        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
+        self,
+        obs: np.ndarray,
+        mask: np.ndarray | None = None,
+        deterministic: bool = False,
+        noise: ActionNoise | None = None,
     ) -> Decision:
         """The actor runs in numpy (``NumpyMLP``); the noise still comes from the learner's
         torch generator, drawn exactly as ``squashed_gaussian_sample`` draws it."""
@@ -55,8 +64,11 @@ class SAC(OffPolicyLearner):
         mean, log_std = out[:, :size], out[:, size:]
         if deterministic:
             return Decision(np.tanh(mean), np.zeros(mean.shape[0], dtype=np.float32))
-        noise = torch.randn(mean.shape, generator=self.generator).numpy()
-        return Decision(*_numpy_squashed_gaussian(mean, log_std, noise))
+        if noise is None:
+            normal = torch.randn(mean.shape, generator=self.generator).numpy()
+        else:
+            normal = noise.normal(mean.shape).astype(np.float32)
+        return Decision(*_numpy_squashed_gaussian(mean, log_std, normal))
 
     def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         mean, log_std = self.actor(batch.obs)

@@ -18,6 +18,7 @@ from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.networks import TwinCritic, mlp
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import (
+    ActionNoise,
     categorical_log_prob,
     gumbel_max_sample,
     mask_tensor,
@@ -39,7 +40,11 @@ class DiscreteSAC(OffPolicyLearner):
         )
 
     def act(
-        self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False
+        self,
+        obs: np.ndarray,
+        mask: np.ndarray | None = None,
+        deterministic: bool = False,
+        noise: ActionNoise | None = None,
     ) -> Decision:
         with torch.inference_mode():
             logits = self.actor(torch.from_numpy(self.normalizer.normalize(obs)))
@@ -47,7 +52,7 @@ class DiscreteSAC(OffPolicyLearner):
             if deterministic:
                 actions = torch.argmax(logits, -1)
             else:
-                actions = gumbel_max_sample(logits, self.generator)
+                actions = gumbel_max_sample(logits, self.generator, noise)
             log_probs = categorical_log_prob(torch.log_softmax(logits, -1), actions)
         return Decision(actions.numpy(), log_probs.numpy())
 

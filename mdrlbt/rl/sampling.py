@@ -8,6 +8,7 @@ sampled (Gumbel-max adds at most ~17 to a logit, far less than the gap).
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numpy as np
 import torch
@@ -16,6 +17,20 @@ MASKED_LOGIT = -1.0e8
 LOG_STD_MIN = -20.0
 LOG_STD_MAX = 2.0
 _HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
+
+
+class ActionNoise(Protocol):
+    """Noise for sampling one batch of actions, one row per request, when it must not come
+    from the learner's own generator (a stochastic evaluation draws each row from its
+    episode's stream, so an episode's actions do not depend on the other copies)."""
+
+    def uniform(self, shape: tuple[int, ...]) -> np.ndarray:
+        """Uniform draws in [0, 1), ``shape`` (rows, width)."""
+        ...
+
+    def normal(self, shape: tuple[int, ...]) -> np.ndarray:
+        """Standard normal draws, ``shape`` (rows, width)."""
+        ...
 
 
 def check_mask(mask: np.ndarray) -> None:
@@ -40,9 +55,16 @@ def masked_logits(logits: torch.Tensor, mask: torch.Tensor | None) -> torch.Tens
     return logits.masked_fill(~mask, MASKED_LOGIT)
 
 
-def gumbel_max_sample(logits: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
-    """Sample one action per row: ``argmax(logits - log(-log(U)))`` (Gumbel-max trick)."""
-    uniform = torch.rand(logits.shape, generator=generator).clamp_(1e-12, 1.0 - 1e-7)
+def gumbel_max_sample(
+    logits: torch.Tensor, generator: torch.Generator, noise: ActionNoise | None = None
+) -> torch.Tensor:
+    """Sample one action per row: ``argmax(logits - log(-log(U)))`` (Gumbel-max trick);
+    ``U`` from ``noise`` when given, else from ``generator``."""
+    if noise is None:
+        uniform = torch.rand(logits.shape, generator=generator)
+    else:
+        uniform = torch.from_numpy(noise.uniform(tuple(logits.shape)).astype(np.float32))
+    uniform = uniform.clamp_(1e-12, 1.0 - 1e-7)
     return torch.argmax(logits - torch.log(-torch.log(uniform)), dim=-1)
 
 

@@ -13,6 +13,7 @@ meet the same placements (their differences are paired).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -49,6 +50,10 @@ class CopyStreams:
             used[rows] = self.block  # a new episode starts a new block
 
     def _draw(self, kind: str, copies: npt.NDArray[np.intp], width: int) -> np.ndarray:
+        if len(np.unique(copies)) < len(copies):  # a copy asking twice: its rows in turn
+            return np.concatenate(
+                [self._draw(kind, copies[i : i + 1], width) for i in range(len(copies))]
+            ).reshape(len(copies), width)
         key = (kind, width)
         if key not in self._buffers:
             n = len(self.generators)
@@ -74,3 +79,53 @@ class CopyStreams:
     def uniform(self, copies: npt.NDArray[np.intp], width: int) -> np.ndarray:
         """Uniform draws in [0, 1), (len(copies), width)."""
         return self._draw("uniform", np.asarray(copies, dtype=np.intp), width)
+
+
+class EpisodeWorld(Protocol):
+    seed: int
+    episode: npt.NDArray[np.int64]
+
+
+class EpisodeActionNoise:
+    """The action noise of one brain in a stochastic evaluation: a copy's rows come from its
+    current episode's stream ``episode_rng(seed, episode, ACTIONS, brain)``, begun afresh
+    when the copy starts another episode. ``rows(copies)`` is the noise of one batch of
+    requests (``mdrlbt.rl.sampling.ActionNoise``)."""
+
+    def __init__(self, world: EpisodeWorld, brain: int) -> None:
+        self.world = world
+        self.brain = brain
+        self.streams = CopyStreams(len(world.episode))
+        self._episode = np.full(len(world.episode), -1, dtype=np.int64)
+
+    def rows(self, copies: npt.NDArray[np.intp]) -> RowNoise:
+        copies = np.asarray(copies, dtype=np.intp)
+        episodes = self.world.episode[copies]
+        fresh = np.unique(copies[episodes != self._episode[copies]])
+        if len(fresh):
+            seed = self.world.seed
+            started = self.world.episode[fresh]
+            self.streams.restart(
+                fresh.tolist(),
+                [episode_rng(seed, int(e), ACTIONS, self.brain) for e in started],
+            )
+            self._episode[fresh] = started
+        return RowNoise(self.streams, copies)
+
+
+class RowNoise:
+    """Noise rows of the copies of one batch of requests, in request order."""
+
+    def __init__(self, streams: CopyStreams, copies: npt.NDArray[np.intp]) -> None:
+        self.streams, self.copies = streams, copies
+
+    def _width(self, shape: tuple[int, ...]) -> int:
+        if len(shape) != 2 or shape[0] != len(self.copies):
+            raise ValueError(f"noise of shape {shape} for {len(self.copies)} requests")
+        return int(shape[1])
+
+    def uniform(self, shape: tuple[int, ...]) -> np.ndarray:
+        return self.streams.uniform(self.copies, self._width(shape))
+
+    def normal(self, shape: tuple[int, ...]) -> np.ndarray:
+        return self.streams.normal(self.copies, self._width(shape))

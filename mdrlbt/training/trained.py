@@ -2,7 +2,9 @@
 
 Evaluation builds a fresh world and fresh trees, loads every brain from the run's latest
 checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
-sampling from the policies; ``mdrlbt.evaluate`` counts the episodes.
+sampling from the policies, each copy's actions from its episode's own noise stream
+(``episode_seeds``), so a stochastic evaluation too plays every episode alike at any copy
+count; ``mdrlbt.evaluate`` counts the episodes.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint, restore_brains
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.sim.episode_seeds import EpisodeActionNoise
 from mdrlbt.training.run_dir import read_config
 from mdrlbt.training.setup import prepare, run_task_file, start_session
 
@@ -32,9 +35,11 @@ class TrainedRun:
         prepared = prepare(self.tree_path, n_envs, seed, run_task_file(self.config))
         session = start_session(prepared, seed)
         restore_brains(read_checkpoint(self.checkpoint), session.brains, self.checkpoint, False)
-        for brain in session.brains.values():
+        world = prepared.sim.world
+        for index, brain in enumerate(session.brains.values()):
             brain.learning = False
             brain.deterministic = deterministic
+            brain.action_noise = EpisodeActionNoise(world, index).rows
         return session
 
     def prepared_run(self, envs: int, seed: int, deterministic: bool = True) -> Any:

@@ -61,3 +61,51 @@ def test_the_episode_count_is_the_random_state() -> None:
     other.set_random_state(state)
     other.reset()
     np.testing.assert_array_equal(other.state.object_xy, placed)
+
+
+TINY_TREE = """\
+mdrlbt: 1
+name: tiny
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 1}
+    network_settings: {hidden_units: 16, num_layers: 1}
+root:
+  Sequence:
+    children:
+      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 150}
+      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 150}
+"""
+
+
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory: pytest.TempPathFactory) -> str:
+    import torch
+
+    from mdrlbt.train import train
+
+    folder = tmp_path_factory.mktemp("seeded")
+    (folder / "tiny.yaml").write_text(TINY_TREE)
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        train(folder / "tiny.yaml", 2000, folder / "run", seed=1, n_envs=4)
+    finally:
+        torch.set_num_threads(before)
+    return str(folder / "run")
+
+
+@pytest.mark.parametrize("greedy", [True, False], ids=["greedy", "stochastic"])
+def test_a_trained_run_plays_the_same_episodes_at_any_copy_count(
+    trained_run: str, greedy: bool
+) -> None:
+    logs = [evaluate(trained_run, 16, seed=3, envs=n, deterministic=greedy)[1] for n in (1, 7)]
+    np.testing.assert_array_equal(logs[1].scores, logs[0].scores)
+    np.testing.assert_array_equal(logs[1].times, logs[0].times)
+    np.testing.assert_array_equal(logs[1].wall_contacts, logs[0].wall_contacts)
+    if not greedy:  # sampled actions differ from episode to episode
+        assert len(set(logs[0].wall_contacts.tolist())) > 1
