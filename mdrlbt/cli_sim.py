@@ -79,7 +79,7 @@ def eval_command(
     with progress:
         task = progress.add_task("episodes", total=episodes)
         log = run.loop.run(episodes, _every_permille(episodes, progress, task))
-    summary = EvalSummary.of(log, str(tree), run.scenario, copies, seed)
+    summary = EvalSummary.of(log, str(tree), run.scenario, copies, seed, stochastic)
     if as_json:
         typer.echo(summary_json(summary))
     else:

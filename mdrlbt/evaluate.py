@@ -102,10 +102,29 @@ class EvalSummary:
     wall_contacts_mean: float
     violations_mean: float
     """Broken rules of every kind per episode."""
+    score_ci95: tuple[float, float] | None = None
+    """95 % confidence interval of the mean score (``intervals.mean_interval``); ``None``
+    for a single episode."""
+    time_ci95: tuple[float, float] | None = None
+    stochastic: bool = False
+    """The policies sampled their actions (``--stochastic``); else they acted greedily."""
+    first_episode: int = 0
 
     @classmethod
-    def of(cls, log: EpisodeLog, tree: str, scenario: str, envs: int, seed: int) -> EvalSummary:
-        """Population statistics (ddof 0) of the logged episodes."""
+    def of(
+        cls,
+        log: EpisodeLog,
+        tree: str,
+        scenario: str,
+        envs: int,
+        seed: int,
+        stochastic: bool = False,
+        first_episode: int = 0,
+    ) -> EvalSummary:
+        """Population statistics (ddof 0) of the logged episodes, and the t intervals of the
+        means."""
+        from mdrlbt.intervals import mean_interval
+
         s, t = log.scores, log.times
         return cls(
             tree, scenario, len(s), envs, seed,
@@ -113,6 +132,7 @@ class EvalSummary:
             float(t.mean()), float(t.std()), float(t.min()), float(t.max()),
             float(log.completed.mean()), float(log.wall_contacts.mean()),
             float(log.violations.sum(axis=1).mean()),
+            mean_interval(s), mean_interval(t), stochastic, first_episode,
         )  # fmt: skip
 
     def as_json(self) -> dict[str, Any]:
@@ -350,4 +370,7 @@ def evaluate(
     copies = copies_for(episodes, envs)
     run = prepare(path, copies, seed, deterministic)
     log = run.loop.run(episodes, on_progress, first_episode)
-    return EvalSummary.of(log, path, run.scenario, copies, seed), log
+    summary = EvalSummary.of(
+        log, path, run.scenario, copies, seed, not deterministic, first_episode
+    )
+    return summary, log

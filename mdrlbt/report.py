@@ -16,20 +16,22 @@ if TYPE_CHECKING:
 def summary_table(summary: EvalSummary) -> Table:
     from rich.table import Table
 
-    table = Table(title=f"{summary.tree} on {summary.scenario}", min_width=72)
-    for column in ("", "mean", "std", "min", "max"):
+    actions = "sampled actions" if summary.stochastic else "greedy"
+    title = f"{summary.tree} on {summary.scenario} ({actions})"
+    table = Table(title=title, min_width=72)
+    for column in ("", "mean ± std", "95 % CI of the mean", "min", "max"):
         table.add_column(column, justify="left" if not column else "right")
     table.add_row(
         "score",
-        f"{summary.score_mean:.2f}",
-        f"{summary.score_std:.2f}",
+        f"{summary.score_mean:.2f} ± {summary.score_std:.2f}",
+        interval_text(summary.score_ci95),
         f"{summary.score_min:.2f}",
         f"{summary.score_max:.2f}",
     )
     table.add_row(
         "time (s)",
-        f"{summary.time_mean:.2f}",
-        f"{summary.time_std:.2f}",
+        f"{summary.time_mean:.2f} ± {summary.time_std:.2f}",
+        interval_text(summary.time_ci95),
         f"{summary.time_min:.2f}",
         f"{summary.time_max:.2f}",
     )
@@ -40,6 +42,11 @@ def summary_table(summary: EvalSummary) -> Table:
         f"{summary.violations_mean:.2f} broken rules"
     )
     return table
+
+
+def interval_text(interval: tuple[float, float] | None) -> str:
+    """``[low, high]`` with two decimals; "-" when there is none (a single episode)."""
+    return "-" if interval is None else f"[{interval[0]:.2f}, {interval[1]:.2f}]"
 
 
 def summary_json(summary: EvalSummary) -> str:

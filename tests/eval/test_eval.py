@@ -20,6 +20,7 @@ JSON_KEYS = {
     "score_mean", "score_std", "score_min", "score_max",
     "time_mean", "time_std", "time_min", "time_max",
     "completion_rate", "wall_contacts_mean", "violations_mean",
+    "score_ci95", "time_ci95", "stochastic", "first_episode",
 }  # fmt: skip
 
 
@@ -74,6 +75,42 @@ def test_same_seed_and_copies_give_identical_json(cli: typer.Typer) -> None:
     assert set(json.loads(first[1])) == JSON_KEYS
     other = run_cli(cli, "eval", EXP1, "--episodes", "24", "--envs", "6", "--seed", "6", "--json")
     assert other[1] != first[1]
+
+
+@pytest.mark.parametrize("flag", [[], ["--stochastic"]])
+def test_eval_prints_the_95_percent_interval_of_the_mean(cli: typer.Typer, flag: list) -> None:
+    args = ("eval", EXP1, "--episodes", "12", "--envs", "4", "--seed", "2")
+    code, out, _ = run_cli(cli, *args, "--json", *flag)
+    summary = json.loads(out)
+    _, log = evaluate(EXP1, 12, seed=2, envs=4)
+    for name, values in (("score", log.scores), ("time", log.times)):
+        half = 2.2009852 * values.std(ddof=1) / np.sqrt(12)  # Student's t(0.975, 11)
+        low, high = summary[f"{name}_ci95"]
+        assert low == pytest.approx(values.mean() - half, abs=1e-6)
+        assert high == pytest.approx(values.mean() + half, abs=1e-6)
+    assert summary["stochastic"] is bool(flag)
+    code, table, _ = run_cli(cli, *args, *flag)
+    assert code == 0
+    low, high = summary["time_ci95"]
+    line = next(line for line in table.splitlines() if "time (s)" in line)
+    assert f"{summary['time_mean']:.2f} ± {summary['time_std']:.2f}" in line
+    assert f"[{low:.2f}, {high:.2f}]" in line
+    assert ("sampled actions" if flag else "(greedy)") in table
+
+
+def test_one_episode_has_no_interval(cli: typer.Typer) -> None:
+    code, out, _ = run_cli(cli, "eval", EXP1, "--episodes", "1", "--json")
+    assert (code, json.loads(out)["score_ci95"], json.loads(out)["time_ci95"]) == (0, None, None)
+
+
+@pytest.mark.parametrize(("df", "quantile"), [
+    (1, 12.7062047), (5, 2.5705818), (11, 2.2009852), (30, 2.0422725), (31, 2.0395134),
+    (60, 2.0002978), (120, 1.9799304),
+])  # fmt: skip
+def test_t_quantiles_match_the_tables(df: int, quantile: float) -> None:
+    from mdrlbt.intervals import t_975
+
+    assert t_975(df) == pytest.approx(quantile, abs=1e-6)
 
 
 def test_plot_writes_a_png(cli: typer.Typer, tmp_path: Path) -> None:
