@@ -4,7 +4,7 @@ paper's Table 1: ``experiments/table1.yaml``) and compare with the paper.
 Module level imports only typer; the simulator, torch and matplotlib load when it runs.
 A bad table file prints file:line:col diagnostics and exits with code 2; a row that fails
 is reported and the command exits with code 1 after the others ran; Ctrl-C keeps what is
-finished (exit 130), and the same command resumes.
+finished (exit 130), and the same command resumes, inside the (row, seed) it stopped in.
 """
 
 from __future__ import annotations
@@ -28,7 +28,9 @@ def experiment_command(
     episodes: Annotated[
         int | None,
         typer.Option(
-            "--episodes", min=1, help="Evaluation episodes per row (default: the table's)."
+            "--episodes",
+            min=1,
+            help="Evaluation episodes per row, split over its seeds (default: the table's).",
         ),
     ] = None,
     only: Annotated[
@@ -39,8 +41,10 @@ def experiment_command(
         Path, typer.Option("--out", help="Folder for runs, results, tables and figures.")
     ] = Path("runs/table1"),
 ) -> None:
-    """Train every row that learns, evaluate every row, print and write the table beside the
-    paper's values with the claims checked; finished rows are kept, so it resumes."""
+    """Train every row that learns with each of its seeds, evaluate every row greedy and
+    stochastic on the same placements, print and write the table beside the paper's values
+    with the claims checked against their 95 % intervals; finished seeds are kept, so it
+    resumes (inside a seed's training, from its last checkpoint)."""
     from rich.console import Console
 
     from mdrlbt.dsl.diagnostics import DiagnosticError
@@ -76,7 +80,8 @@ def experiment_command(
     failed = [outcome for outcome in outcomes if outcome.status in ("failed", "skipped")]
     if failed:
         for outcome in failed:
-            typer.echo(f"{outcome.row}: {outcome.status}: {outcome.message}", err=True)
+            message = f"{outcome.row} seed {outcome.seed}: {outcome.status}: {outcome.message}"
+            typer.echo(message, err=True)
         raise typer.Exit(EXIT_FAILED)
 
 

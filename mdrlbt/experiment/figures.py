@@ -1,11 +1,11 @@
 """Figures of a table's results, one PNG per experiment:
 
 - ``training_EXP.png`` (the paper's Figure 8): each trained row's mean episode score against
-  training steps (from its run's ``metrics.csv``) and, when the experiment has learning
-  composite nodes, a second panel with the mean return of their brains (Figure 8's option
-  graphs);
-- ``scores_EXP.png`` (Figure 9): the distributions of score and time over the evaluation
-  episodes of every row.
+  training steps (from its runs' ``metrics.csv``, one line per seed in the row's colour)
+  and, when the experiment has learning composite nodes, a second panel with the mean return
+  of their brains (Figure 8's option graphs);
+- ``scores_EXP.png`` (Figure 9): the distributions of score and time over the greedy
+  evaluation episodes of every row (all its seeds).
 """
 
 from __future__ import annotations
@@ -18,8 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.experiment.results import RowResult, read_episodes
+from mdrlbt.experiment.results import UnitResult, read_episodes
 from mdrlbt.experiment.table import Row
+from mdrlbt.experiment.table_loader import LoadedTable
+
+Results = dict[tuple[str, int], UnitResult]
 
 FIGURES_DIR = "figures"
 
@@ -50,9 +53,7 @@ def _option_brains(run_dir: Path) -> list[str]:
     return [name for name, brain in brains.items() if brain.get("kind") == "option"]
 
 
-def plot_training(
-    out: Path, experiment: str, rows: Sequence[Row], results: dict[str, RowResult]
-) -> Path | None:
+def plot_training(out: Path, experiment: str, rows: Sequence[Row], results: Results) -> Path | None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -60,11 +61,11 @@ def plot_training(
 
     curves = []
     for row in rows:
-        result = results.get(row.id)
-        if result is None or result.run_dir is None:
-            continue
-        run_dir = out / result.run_dir
-        curves.append((row, _metrics(run_dir), _option_brains(run_dir)))
+        for (name, _), result in sorted(results.items()):
+            if name != row.id or result.run_dir is None:
+                continue
+            run_dir = out / result.run_dir
+            curves.append((row, _metrics(run_dir), _option_brains(run_dir)))
     curves = [curve for curve in curves if "steps" in curve[1]]
     if not curves:
         return None
@@ -72,12 +73,17 @@ def plot_training(
     panels = 2 if with_options else 1
     figure, axes = plt.subplots(1, panels, figsize=(6 * panels, 4), layout="constrained")
     axes = np.atleast_1d(axes)
+    colours: dict[str, str] = {}
     for row, metrics, options in curves:
-        axes[0].plot(metrics["steps"], metrics["score_mean"], marker=".", label=row.model)
+        first = row.id not in colours
+        colour = colours.setdefault(row.id, f"C{len(colours) % 10}")
+        label = row.model if first else None
+        axes[0].plot(metrics["steps"], metrics["score_mean"], color=colour, label=label)
         for brain in options:
             column = metrics.get(f"reward_{brain}")
             if column is not None:
-                axes[1].plot(metrics["steps"], column, marker=".", label=f"{row.model}: {brain}")
+                brain_label = f"{row.model}: {brain}" if first else None
+                axes[1].plot(metrics["steps"], column, color=colour, label=brain_label)
     axes[0].set(xlabel="training steps", ylabel="mean episode score", title="Episodes")
     if with_options:
         axes[1].set(xlabel="training steps", ylabel="mean return", title="Option nodes")
@@ -92,19 +98,22 @@ def plot_training(
 
 
 def plot_distributions(
-    out: Path, experiment: str, rows: Sequence[Row], results: dict[str, RowResult]
+    out: Path, experiment: str, rows: Sequence[Row], results: Results
 ) -> Path | None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    shown = [row for row in rows if row.id in results]
+    seeds = {row.id: sorted(s for name, s in results if name == row.id) for row in rows}
+    shown = [row for row in rows if seeds[row.id]]
     if not shown:
         return None
     figure, (score_axis, time_axis) = plt.subplots(1, 2, figsize=(12, 4), layout="constrained")
     for row in shown:
-        scores, times = read_episodes(out, row.id)
+        blocks = [read_episodes(out, row.id, seed) for seed in seeds[row.id]]
+        scores = np.concatenate([block.scores["greedy"] for block in blocks])
+        times = np.concatenate([block.times["greedy"] for block in blocks])
         label = f"{row.model} ({scores.mean():.1f} ± {scores.std():.1f})"
         score_axis.hist(scores, bins=40, histtype="step", linewidth=1.5, label=label)
         time_axis.hist(times, bins=40, histtype="step", linewidth=1.5, label=row.model)
@@ -120,7 +129,8 @@ def plot_distributions(
     return path
 
 
-def plot_all(out: Path, rows: Sequence[Row], results: dict[str, RowResult]) -> list[Path]:
+def plot_all(out: Path, loaded: LoadedTable, results: Results) -> list[Path]:
+    rows = loaded.table.rows
     experiments = list(dict.fromkeys(row.experiment for row in rows))
     written: list[Path] = []
     for experiment in experiments:

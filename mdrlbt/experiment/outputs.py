@@ -1,8 +1,10 @@
 """The results table beside the paper's values: rich (terminal), markdown, CSV and JSON.
 
-One line per row of the table file, in its order; a row without a result shows "-".
-Columns: experiment, model, the paper's mean score / mean time / training steps, ours
-(mean ± std), our training steps and budget, our wall time (training + evaluation).
+One line per row of the table file, in its order; a row without a result shows "-". Ours:
+the mean over the row's seeds of each seed's mean (over its block of episodes) ± the spread
+across seeds (the standard deviation of the seeds' means, ddof 1; none with one seed), for
+score and time, greedy and stochastic side by side; the seeds done, our training steps and
+budget, our wall time (training + evaluation, summed over seeds).
 """
 
 from __future__ import annotations
@@ -14,8 +16,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from mdrlbt.experiment.claims import ClaimCheck
-from mdrlbt.experiment.results import RowResult, write_text_atomic
+import numpy as np
+
+from mdrlbt.experiment.claims import MODES, ClaimCheck
+from mdrlbt.experiment.results import UnitResult, write_text_atomic
 from mdrlbt.experiment.table import ExperimentTable
 
 if TYPE_CHECKING:
@@ -27,16 +31,16 @@ COLUMNS = (
     "paper_score",
     "paper_time",
     "paper_steps",
-    "score_mean",
-    "score_std",
-    "time_mean",
-    "time_std",
+    *(f"{what}_{mode}{part}" for what in ("score", "time") for mode in MODES
+      for part in ("", "_spread")),
+    "seeds_done",
+    "seeds",
     "episodes",
     "trained_steps",
     "budget",
     "train_seconds",
     "eval_seconds",
-)
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -45,26 +49,42 @@ class TableLine:
     """Column -> value (``None``: no value)."""
 
 
-def table_lines(table: ExperimentTable, results: dict[str, RowResult]) -> list[TableLine]:
+def _over_seeds(means: list[float]) -> tuple[float | None, float | None]:
+    if not means:
+        return None, None
+    spread = float(np.std(means, ddof=1)) if len(means) > 1 else None
+    return float(np.mean(means)), spread
+
+
+def table_lines(
+    table: ExperimentTable, results: dict[tuple[str, int], UnitResult]
+) -> list[TableLine]:
     lines = []
     for row in table.rows:
-        result = results.get(row.id)
-        summary = result.summary if result is not None else {}
+        seeds = table.seeds(row)
+        done = [results[(row.id, seed)] for seed in seeds if (row.id, seed) in results]
         values: dict[str, Any] = {
             "exp": row.experiment,
             "model": row.model,
             "paper_score": row.paper.score,
             "paper_time": row.paper.time,
             "paper_steps": row.paper.steps,
-            "score_mean": summary.get("score_mean"),
-            "score_std": summary.get("score_std"),
-            "time_mean": summary.get("time_mean"),
-            "time_std": summary.get("time_std"),
-            "episodes": summary.get("episodes"),
-            "trained_steps": result.trained_steps if result is not None else None,
-            "budget": result.config["steps"] if result is not None else None,
-            "train_seconds": result.train_seconds if result is not None else None,
-            "eval_seconds": result.eval_seconds if result is not None else None,
+        }
+        for what in ("score", "time"):
+            for mode in MODES:
+                means = [
+                    float((getattr(r, mode) or r.greedy)[f"{what}_mean"]) for r in done
+                ]  # a tree without policies plays the same episodes either way
+                mean, spread = _over_seeds(means)
+                values[f"{what}_{mode}"], values[f"{what}_{mode}_spread"] = mean, spread
+        values |= {
+            "seeds_done": len(done),
+            "seeds": len(seeds),
+            "episodes": sum(r.greedy["episodes"] for r in done) if done else None,
+            "trained_steps": min(r.trained_steps for r in done) if done else None,
+            "budget": done[0].config["steps"] if done else None,
+            "train_seconds": sum(r.train_seconds for r in done) if done else None,
+            "eval_seconds": sum(r.eval_seconds for r in done) if done else None,
         }
         lines.append(TableLine({"row": row.id, **values}))
     return lines
@@ -96,35 +116,71 @@ HEADERS = (
     "Paper S",
     "Paper T",
     "Paper train",
-    "Mean S",
-    "Mean T",
+    "S greedy",
+    "S stochastic",
+    "T greedy",
+    "T stochastic",
+    "Seeds",
     "Train",
     "Wall (min)",
 )
 
 
+def _mean_spread(mean: Any, spread: Any) -> str:
+    if mean is None:
+        return "-"
+    return f"{mean:.2f}" if spread is None else f"{mean:.2f} ± {spread:.2f}"
+
+
 def display_cells(line: TableLine) -> list[str]:
     v = line.values
-    score = "-" if v["score_mean"] is None else f"{v['score_mean']:.2f} ± {v['score_std']:.2f}"
-    duration = "-" if v["time_mean"] is None else f"{v['time_mean']:.2f} ± {v['time_std']:.2f}"
     wall = None
     if v["eval_seconds"] is not None:
         wall = (v["train_seconds"] or 0.0) + v["eval_seconds"]
-    return [
+    cells = [
         str(v["exp"]),
         str(v["model"]),
         _number(v["paper_score"], 4),
         _number(v["paper_time"], 4),
         _steps(v["paper_steps"]),
-        score,
-        duration,
-        _steps(v["trained_steps"]),
-        _minutes(wall),
     ]
+    for what in ("score", "time"):
+        for mode in MODES:
+            cells.append(_mean_spread(v[f"{what}_{mode}"], v[f"{what}_{mode}_spread"]))
+    seeds = f"{v['seeds_done']}/{v['seeds']}" if v["seeds_done"] else "-"
+    return [*cells, seeds, _steps(v["trained_steps"]), _minutes(wall)]
 
 
 def claim_lines(checks: list[ClaimCheck]) -> list[str]:
     return [f"{check.claim.text}: {check.verdict} ({check.detail})" for check in checks]
+
+
+def claim_json(check: ClaimCheck) -> dict[str, Any]:
+    modes = {
+        mode: {
+            "holds": result.holds,
+            "verdict": result.verdict,
+            "comparisons": [
+                {
+                    "row": c.row,
+                    "other": c.other,
+                    "metric": c.metric,
+                    "difference": c.interval.estimate,
+                    "low": c.interval.low,
+                    "high": c.interval.high,
+                }
+                for c in result.comparisons
+            ],
+        }
+        for mode, result in check.modes.items()
+    }
+    return {
+        "text": check.claim.text,
+        "kind": check.claim.kind,
+        "verdict": check.verdict,
+        "missing": check.missing,
+        "modes": modes,
+    }
 
 
 def rich_table(title: str, lines: list[TableLine]) -> Table:
@@ -163,10 +219,7 @@ def csv_text(lines: list[TableLine]) -> str:
 def json_text(lines: list[TableLine], checks: list[ClaimCheck]) -> str:
     document = {
         "rows": [line.values for line in lines],
-        "claims": [
-            {"text": c.claim.text, "holds": c.holds, "verdict": c.verdict, "detail": c.detail}
-            for c in checks
-        ],
+        "claims": [claim_json(check) for check in checks],
     }
     return json.dumps(document, indent=2) + "\n"
 

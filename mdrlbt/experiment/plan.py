@@ -1,5 +1,6 @@
-"""Which rows run, in what order, with what budget, and the configuration that decides
-whether a finished row's result can be kept (``row_config``)."""
+"""Which rows run, in what order, with what budget, their seeds (``Unit``: one row, one
+training seed, one block of the evaluation episodes), and the configuration that decides
+whether a finished unit's result can be kept (``unit_config``)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.yaml_model import did_you_mean
@@ -70,23 +72,85 @@ def file_digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def row_config(
-    loaded: LoadedTable, row: Row, options: RunOptions, configs: dict[str, dict]
+@dataclass(frozen=True)
+class Unit:
+    """One training seed of one row: trained (when the row learns) and evaluated on its
+    block of the row's episodes."""
+
+    row: Row
+    seed: int
+    position: int
+    """The seed's place among the row's seeds: which block of episodes it plays."""
+    seeds: int
+    """How many seeds the row has."""
+
+    @property
+    def key(self) -> tuple[str, int]:
+        return self.row.id, self.seed
+
+    @property
+    def name(self) -> str:
+        return f"{self.row.id} seed {self.seed}"
+
+
+def episode_block(episodes: int, position: int, count: int) -> tuple[int, int]:
+    """First episode and number of episodes of block ``position`` of ``count``: the
+    episodes 0..episodes-1 cut into ``count`` consecutive blocks of nearly equal size."""
+    first = position * episodes // count
+    return first, (position + 1) * episodes // count - first
+
+
+def units_of(loaded: LoadedTable, row: Row) -> list[Unit]:
+    seeds = loaded.table.seeds(row)
+    return [Unit(row, seed, index, len(seeds)) for index, seed in enumerate(seeds)]
+
+
+def check_episodes(loaded: LoadedTable, rows: Sequence[Row], episodes: int) -> None:
+    """Every seed of every row needs at least one episode of its own."""
+    most = max((len(loaded.table.seeds(row)) for row in rows), default=1)
+    if episodes < most:
+        raise DiagnosticError(
+            [
+                Diagnostic(
+                    SourcePos(str(loaded.path), 1, 1),
+                    f"--episodes {episodes}: fewer episodes than seeds ({most})",
+                    f"give at least {most} episodes: each seed plays its share of them",
+                    "experiment-episodes",
+                )
+            ]
+        )
+
+
+def unit_config(
+    loaded: LoadedTable, unit: Unit, options: RunOptions, configs: dict[tuple[str, int], dict]
 ) -> dict:
-    """Everything a row's result depends on; a stored result with another config is stale.
-    ``configs`` holds the configs of the rows it depends on (a retrained dependency makes
-    the row stale too)."""
+    """Everything a unit's result depends on; a stored result with another config is stale.
+    ``configs`` holds the configs of the units it depends on (a retrained dependency makes
+    it stale too): for ``init_from`` the same seed of the row named, for ``after`` every
+    seed of it."""
     defaults = loaded.table.defaults
+    row = unit.row
+    episodes = options.episodes or defaults.episodes
+    first, count = episode_block(episodes, unit.position, unit.seeds)
+    depends_on: dict[str, Any] = {}
+    for name in row.dependencies():
+        if name in row.init_from.values():
+            depends_on[name] = configs[(name, unit.seed)]
+        else:
+            depends_on[name] = [c for key, c in configs.items() if key[0] == name]
     return {
         "row": row.id,
         "tree": row.tree,
         "tree_sha256": file_digest(loaded.tree_path(row)),
         "steps": budget(row, options.budget_scale),
-        "episodes": options.episodes or defaults.episodes,
-        "seed": defaults.seed,
+        "seed": unit.seed,
+        "episodes": episodes,
+        "first_episode": first,
+        "block_episodes": count,
         "eval_seed": defaults.eval_seed,
         "n_envs": defaults.n_envs,
         "eval_envs": defaults.eval_envs,
+        "checkpoint_every": defaults.checkpoint_every,
         "init_from": dict(row.init_from),
-        "depends_on": {name: configs[name] for name in row.dependencies()},
+        "depends_on": depends_on,
     }

@@ -1,17 +1,21 @@
 """Run a table: train every row that learns, evaluate every row, keep what is finished.
 
-For each row, in dependency order (``plan.run_order``):
+Rows run in dependency order (``plan.run_order``), each seed of a row in turn (a ``Unit``):
 
-1. a stored result whose config equals the row's (``plan.row_config``) is kept as it is;
-2. a row with learning nodes trains in ``OUT/runs/ROW`` with ``mdrlbt.train.train``: a run
-   directory started for the same config resumes from its latest checkpoint (``resume``),
-   any other starts afresh; ``init_from`` rows train a copy of their tree
-   (``OUT/trees/ROW.yaml``) whose brains point at the runs they start from;
-3. the row is evaluated with ``mdrlbt.evaluate.evaluate`` (the run directory, or the tree
-   file of a row that does not learn) and its result written (``results``).
+1. a stored result whose config equals the unit's (``plan.unit_config``) is kept as it is;
+2. a row that learns trains the unit in ``OUT/runs/ROW/seed_S`` with ``mdrlbt.train.train``:
+   a run directory started for the same config resumes from its latest checkpoint (so an
+   interrupted table goes on inside the unit it stopped in), any other starts afresh;
+   ``init_from`` rows train a copy of their tree (``OUT/trees/ROW/seed_S.yaml``) whose
+   brains point at the same seed of the rows they start from (with ``steps: 0`` they are
+   only initialised, then evaluated);
+3. the unit is evaluated with ``mdrlbt.evaluate.evaluate`` on its block of the episodes
+   (``plan.episode_block``), with the table's one evaluation seed: greedy, and for a row
+   with policies also with sampled actions; then its result is written (``results``).
 
-A row that fails is reported and the rows depending on it are skipped; the others go on.
-Ctrl-C while training writes a checkpoint and stops the whole table (run it again to go on).
+A unit that fails is reported and the rows depending on its row are skipped; the others go
+on. Ctrl-C while training writes a checkpoint and stops the whole table; Ctrl-C while
+evaluating stops it too (the unit's evaluation runs again); run it again to go on.
 """
 
 from __future__ import annotations
@@ -22,15 +26,22 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import DiagnosticError
-from mdrlbt.experiment.plan import RunOptions, row_config, run_order
+from mdrlbt.experiment.plan import (
+    RunOptions,
+    Unit,
+    check_episodes,
+    run_order,
+    unit_config,
+    units_of,
+)
 from mdrlbt.experiment.results import (
-    RowResult,
+    Episodes,
+    UnitResult,
     read_result,
     read_training,
     write_result,
     write_training,
 )
-from mdrlbt.experiment.table import Row
 from mdrlbt.experiment.table_loader import LoadedTable
 
 RUNS_DIR = "runs"
@@ -45,76 +56,99 @@ class ExperimentInterrupted(Exception):
 @dataclass(frozen=True)
 class RowOutcome:
     row: str
+    seed: int
     status: str
     """``kept`` (finished earlier), ``done``, ``failed`` or ``skipped`` (a dependency failed)."""
     message: str = ""
 
 
+def run_dir_of(out: Path, row: str, seed: int) -> Path:
+    return out / RUNS_DIR / row / f"seed_{seed}"
+
+
 def run_experiment(
     loaded: LoadedTable, options: RunOptions, report: Report = print
 ) -> list[RowOutcome]:
-    """Run the rows ``options`` select; returns what happened to each, in run order."""
-    configs: dict[str, dict] = {}
+    """Run the rows ``options`` select; returns what happened to each unit, in run order."""
+    rows = run_order(loaded, options.only)
+    check_episodes(loaded, rows, options.episodes or loaded.table.defaults.episodes)
+    configs: dict[tuple[str, int], dict] = {}
     failed: set[str] = set()
     outcomes: list[RowOutcome] = []
-    for row in run_order(loaded, options.only):
+    for row in rows:
         blocked = [name for name in row.dependencies() if name in failed]
-        if blocked:
-            failed.add(row.id)
-            outcomes.append(RowOutcome(row.id, "skipped", f"needs {', '.join(blocked)}"))
-            report(f"{row.id}: skipped (needs {', '.join(blocked)})")
-            continue
-        config = row_config(loaded, row, options, configs)
-        configs[row.id] = config
-        stored = read_result(options.out, row.id)
-        if stored is not None and stored.config == config:
-            outcomes.append(RowOutcome(row.id, "kept"))
-            report(f"{row.id}: finished earlier, kept")
-            continue
-        try:
-            _run_row(loaded, row, config, options.out, report)
-        except ExperimentInterrupted:
-            raise
-        except DiagnosticError as error:
-            failed.add(row.id)
-            for diagnostic in error.diagnostics:
-                report(f"{row.id}: {diagnostic}")
-            outcomes.append(RowOutcome(row.id, "failed", str(error.diagnostics[0])))
-        except Exception as error:  # one row's failure must not lose the rows after it
-            failed.add(row.id)
-            message = f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
-            report(f"{row.id}: failed: {message}")
-            outcomes.append(RowOutcome(row.id, "failed", message))
-        else:
-            outcomes.append(RowOutcome(row.id, "done"))
+        for unit in units_of(loaded, row):
+            if blocked:
+                failed.add(row.id)
+                outcomes.append(
+                    RowOutcome(row.id, unit.seed, "skipped", f"needs {', '.join(blocked)}")
+                )
+                report(f"{unit.name}: skipped (needs {', '.join(blocked)})")
+                continue
+            config = unit_config(loaded, unit, options, configs)
+            configs[unit.key] = config
+            stored = read_result(options.out, row.id, unit.seed)
+            if stored is not None and stored.config == config:
+                outcomes.append(RowOutcome(row.id, unit.seed, "kept"))
+                report(f"{unit.name}: finished earlier, kept")
+                continue
+            outcomes.append(_attempt(loaded, unit, config, options.out, report))
+            if outcomes[-1].status == "failed":
+                failed.add(row.id)
     return outcomes
 
 
-def _run_row(loaded: LoadedTable, row: Row, config: dict, out: Path, report: Report) -> None:
+def _attempt(
+    loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report
+) -> RowOutcome:
+    row, seed = unit.row.id, unit.seed
+    try:
+        _run_unit(loaded, unit, config, out, report)
+    except ExperimentInterrupted:
+        raise
+    except DiagnosticError as error:
+        for diagnostic in error.diagnostics:
+            report(f"{unit.name}: {diagnostic}")
+        return RowOutcome(row, seed, "failed", str(error.diagnostics[0]))
+    except Exception as error:  # one unit's failure must not lose the rows after it
+        message = f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
+        report(f"{unit.name}: failed: {message}")
+        return RowOutcome(row, seed, "failed", message)
+    return RowOutcome(row, seed, "done")
+
+
+def _run_unit(loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report) -> None:
     from mdrlbt.evaluate import evaluate
 
+    row = unit.row
     run_dir: Path | None = None
     trained, train_seconds = 0, 0.0
     target = loaded.tree_path(row)
-    if config["steps"]:
-        run_dir = out / RUNS_DIR / row.id
-        trained, train_seconds = _train(loaded, row, config, out, run_dir, report)
+    if config["steps"] or row.init_from:
+        run_dir = run_dir_of(out, row.id, unit.seed)
+        trained, train_seconds = _train(loaded, unit, config, out, run_dir, report)
         target = run_dir
-    report(f"{row.id}: evaluating {config['episodes']} episodes")
+    first, count = config["first_episode"], config["block_episodes"]
+    summaries, scores, times = {}, {}, {}
     started = time.perf_counter()
-    summary, log = evaluate(
-        str(target), config["episodes"], seed=config["eval_seed"], envs=config["eval_envs"]
-    )
+    for mode in ("greedy", "stochastic") if run_dir is not None else ("greedy",):
+        report(f"{unit.name}: evaluating episodes {first}-{first + count - 1} ({mode})")
+        summary, log = evaluate(
+            str(target), count, seed=config["eval_seed"], envs=config["eval_envs"],
+            first_episode=first, deterministic=mode == "greedy",
+        )  # fmt: skip
+        summaries[mode], scores[mode], times[mode] = summary.as_json(), log.scores, log.times
+        report(
+            f"{unit.name} ({mode}): score {summary.score_mean:.2f} ± {summary.score_std:.2f}, "
+            f"time {summary.time_mean:.2f} ± {summary.time_std:.2f} s"
+        )
     eval_seconds = time.perf_counter() - started
     relative = str(run_dir.relative_to(out)) if run_dir is not None else None
-    result = RowResult(
-        row.id, config, summary.as_json(), trained, train_seconds, eval_seconds, relative
-    )
-    write_result(out, result, log.scores, log.times)
-    report(
-        f"{row.id}: score {summary.score_mean:.2f} ± {summary.score_std:.2f}, "
-        f"time {summary.time_mean:.2f} ± {summary.time_std:.2f} s"
-    )
+    result = UnitResult(
+        row.id, unit.seed, config, summaries["greedy"], summaries.get("stochastic"),
+        trained, train_seconds, eval_seconds, relative,
+    )  # fmt: skip
+    write_result(out, result, Episodes(scores, times))
 
 
 def _checkpoint_steps(run_dir: Path) -> int | None:
@@ -125,27 +159,29 @@ def _checkpoint_steps(run_dir: Path) -> int | None:
 
 
 def _train(
-    loaded: LoadedTable, row: Row, config: dict, out: Path, run_dir: Path, report: Report
+    loaded: LoadedTable, unit: Unit, config: dict, out: Path, run_dir: Path, report: Report
 ) -> tuple[int, float]:
-    """Train (or resume) the row's run; returns the steps trained and the wall seconds."""
+    """Train (or resume) the unit's run; returns the steps trained and the wall seconds."""
     from mdrlbt.train import Progress, train
 
+    row, seed = unit.row.id, unit.seed
     steps = int(config["steps"])
-    record = read_training(out, row.id)
-    seconds = record[1] if record is not None and record[0] == config else 0.0
-    done = _checkpoint_steps(run_dir) if record is not None and record[0] == config else None
+    record = read_training(out, row, seed)
+    same = record is not None and record[0] == config
+    seconds = record[1] if same else 0.0
+    done = _checkpoint_steps(run_dir) if same else None
     if done is not None and done >= steps:
         return done, seconds
     resume = done is not None
-    tree = None if resume else _tree_to_train(loaded, row, out)
+    tree = None if resume else _tree_to_train(loaded, unit, out)
     if not resume:
-        write_training(out, row.id, config, 0.0)
+        write_training(out, row, seed, config, 0.0)
         seconds = 0.0
-    report(f"{row.id}: {'resuming at ' + str(done) if resume else 'training'} ({steps} steps)")
+    report(f"{unit.name}: {'resuming at ' + str(done) if resume else 'training'} ({steps} steps)")
 
     def progress(p: Progress) -> None:
         report(
-            f"{row.id}: {p.steps}/{p.total_steps} steps, {p.episodes} episodes, "
+            f"{unit.name}: {p.steps}/{p.total_steps} steps, {p.episodes} episodes, "
             f"score {p.score_mean:.1f}, {p.steps_per_second:.0f} steps/s"
         )
 
@@ -155,26 +191,28 @@ def _train(
             tree,
             steps,
             run_dir,
-            seed=config["seed"],
+            seed=seed,
             n_envs=config["n_envs"],
             resume=resume,
             force=not resume,
             progress=progress,
+            checkpoint_every=None if resume else config["checkpoint_every"],
         )
     finally:
         seconds += time.perf_counter() - started
-        write_training(out, row.id, config, seconds)
+        write_training(out, row, seed, config, seconds)
     if result.interrupted:
         raise ExperimentInterrupted(
-            f"{row.id} interrupted at {result.steps} steps (checkpoint written); "
+            f"{unit.name} interrupted at {result.steps} steps (checkpoint written); "
             "run the same command again to resume"
         )
     return result.steps, seconds
 
 
-def _tree_to_train(loaded: LoadedTable, row: Row, out: Path) -> Path:
-    """The row's tree, or for ``init_from`` rows a copy whose brains start from the runs of
-    the rows named (absolute paths, so the copy works from any folder)."""
+def _tree_to_train(loaded: LoadedTable, unit: Unit, out: Path) -> Path:
+    """The row's tree, or for ``init_from`` rows a copy whose brains start from the same
+    seed's runs of the rows named (absolute paths, so the copy works from any folder)."""
+    row = unit.row
     path = loaded.tree_path(row)
     if not row.init_from:
         return path
@@ -183,22 +221,23 @@ def _tree_to_train(loaded: LoadedTable, row: Row, out: Path) -> Path:
     yaml = YAML(typ="rt")
     document = yaml.load(path.read_text(encoding="utf-8"))
     for brain, source in row.init_from.items():
-        document["brains"][brain]["init_from"] = str((out / RUNS_DIR / source).resolve())
-    copy = out / TREES_DIR / f"{row.id}{path.suffix}"
+        document["brains"][brain]["init_from"] = str(run_dir_of(out, source, unit.seed).resolve())
+    copy = out / TREES_DIR / row.id / f"seed_{unit.seed}{path.suffix}"
     copy.parent.mkdir(parents=True, exist_ok=True)
     with copy.open("w", encoding="utf-8") as handle:
         yaml.dump(document, handle)
     return copy
 
 
-def collect_results(loaded: LoadedTable, options: RunOptions) -> dict[str, RowResult]:
-    """The stored results that are current: their config equals the row's now."""
-    configs: dict[str, dict] = {}
-    found: dict[str, RowResult] = {}
+def collect_results(loaded: LoadedTable, options: RunOptions) -> dict[tuple[str, int], UnitResult]:
+    """The stored results that are current: their config equals the unit's now."""
+    configs: dict[tuple[str, int], dict] = {}
+    found: dict[tuple[str, int], UnitResult] = {}
     for row in run_order(loaded, ()):
-        config = row_config(loaded, row, options, configs)
-        configs[row.id] = config
-        stored = read_result(options.out, row.id)
-        if stored is not None and stored.config == config:
-            found[row.id] = stored
+        for unit in units_of(loaded, row):
+            config = unit_config(loaded, unit, options, configs)
+            configs[unit.key] = config
+            stored = read_result(options.out, row.id, unit.seed)
+            if stored is not None and stored.config == config:
+                found[unit.key] = stored
     return found

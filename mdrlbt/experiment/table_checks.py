@@ -15,9 +15,10 @@ if TYPE_CHECKING:
 
 
 def check_references(loaded: LoadedTable) -> list[Diagnostic]:
-    found = [*duplicate_ids(loaded), *unknown_rows(loaded)]
+    found = [*duplicate_ids(loaded), *unknown_rows(loaded), *seed_lists(loaded)]
     if not found:
         found += dependency_cycles(loaded)
+        found += seed_pairs(loaded)
     found += tree_problems(loaded)
     return found
 
@@ -58,6 +59,62 @@ def unknown_rows(loaded: LoadedTable) -> Iterator[Diagnostic]:
             for position, name in enumerate(getattr(claim, field)):
                 if name not in ids:
                     yield _unknown(loaded, ("claims", index, field, position), name, field)
+
+
+def seed_lists(loaded: LoadedTable) -> Iterator[Diagnostic]:
+    """Seeds are listed once each; a row that trains nothing needs one."""
+    table = loaded.table
+    lists = [(("defaults", "seeds"), table.defaults.seeds)]
+    lists += [(("rows", i, "seeds"), row.seeds) for i, row in enumerate(table.rows) if row.seeds]
+    for loc, seeds in lists:
+        repeated = sorted({seed for seed in seeds if seeds.count(seed) > 1})
+        if repeated:
+            yield Diagnostic(
+                loaded.pos(loc),
+                f"seeds: {', '.join(map(str, repeated))} listed twice",
+                "list every training seed once",
+                "table-seeds",
+            )
+    for index, row in enumerate(table.rows):
+        if row.seeds and len(row.seeds) > 1 and not row.steps and not row.init_from:
+            yield Diagnostic(
+                loaded.pos(("rows", index, "seeds")),
+                f"row {row.id!r} trains nothing: it is evaluated once, with one seed",
+                "give it one seed, or none",
+                "table-seeds",
+            )
+
+
+def seed_pairs(loaded: LoadedTable) -> Iterator[Diagnostic]:
+    """A row starting from another starts each seed from the same seed of it; the rows of a
+    claim are paired seed by seed (or against a row with one seed)."""
+    table = loaded.table
+    rows = {row.id: row for row in table.rows}
+    for index, row in enumerate(table.rows):
+        for brain, source in row.init_from.items():
+            if not rows[source].steps:
+                continue  # "trains nothing" is said where the tree is checked
+            theirs = table.seeds(rows[source])
+            missing = [seed for seed in table.seeds(row) if seed not in theirs]
+            if missing:
+                yield Diagnostic(
+                    loaded.pos(("rows", index, "init_from", brain)),
+                    f"init_from.{brain}: row {source!r} has no seed {', '.join(map(str, missing))}",
+                    f"each seed starts from the same seed of {source!r} "
+                    f"(its seeds: {', '.join(map(str, theirs))})",
+                    "table-seeds",
+                )
+    for index, claim in enumerate(table.claims):
+        counts = {name: len(table.seeds(rows[name])) for name in [*claim.rows, *claim.others]}
+        several = sorted({count for count in counts.values() if count > 1})
+        if len(several) > 1:
+            listed = ", ".join(f"{name} {count}" for name, count in counts.items())
+            yield Diagnostic(
+                loaded.pos(("claims", index, "rows")),
+                f"claim {claim.text!r}: its rows have different numbers of seeds ({listed})",
+                "rows compared seed by seed need as many seeds each (or one)",
+                "table-seeds",
+            )
 
 
 def dependency_cycles(loaded: LoadedTable) -> Iterator[Diagnostic]:
@@ -116,11 +173,13 @@ def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
             )
             continue
         learns = any(_is_learning(node, registry) for node in _nodes(doc))
-        if learns and row.steps == 0:
+        started = bool(row.init_from) and set(doc.brains) <= set(row.init_from)
+        if learns and row.steps == 0 and not started:
             yield Diagnostic(
                 loaded.pos(("rows", index, "id")),
                 f"row {row.id!r}: its tree has learning nodes but no training budget",
-                "give the row 'steps: N' (control steps to train)",
+                "give the row 'steps: N' (control steps to train), or start every brain "
+                "from a trained row with 'init_from:'",
                 "table-steps",
             )
         if row.init_from and path.suffix not in (".yaml", ".yml"):

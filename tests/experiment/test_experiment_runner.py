@@ -1,17 +1,22 @@
-"""``mdrlbt experiment`` end to end on a two-row table with a tiny budget: training,
-evaluation, resume, the table files, figures and the claims."""
+"""``mdrlbt experiment`` end to end on a two-row table with a tiny budget and two seeds:
+training, evaluation on shared placements, keeping finished seeds, the table files, figures
+and the claims."""
 
 from __future__ import annotations
 
 import csv
 import json
+import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 
 from mdrlbt.cli import main
+from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.evaluate import evaluate
 from mdrlbt.experiment import load_table
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import run_experiment
@@ -37,7 +42,7 @@ root:
 TABLE = """\
 mdrlbt_experiment: 1
 name: Tiny table
-defaults: {{episodes: 6, n_envs: 2, eval_envs: 3, seed: 3, eval_seed: 4}}
+defaults: {{episodes: 6, n_envs: 2, eval_envs: 3, seeds: [3, 5], eval_seed: 4{extra}}}
 rows:
   - {{id: plain_bt, experiment: 1, model: BT, tree: {bt},
      paper: {{score: 92.4365, time: 13.2821}}}}
@@ -48,6 +53,8 @@ claims:
   - {{text: only the script scores positive, kind: only_positive, rows: [plain_bt],
      others: [tiny_ppo]}}
 """
+DONE = [("plain_bt", 3, "done"), ("tiny_ppo", 3, "done"), ("tiny_ppo", 5, "done")]
+KEPT = [(row, seed, "kept") for row, seed, _ in DONE]
 
 
 @pytest.fixture(autouse=True)
@@ -58,57 +65,75 @@ def one_torch_thread():
     torch.set_num_threads(before)
 
 
-def write_table(folder: Path, steps: int | str = 2000) -> Path:
+def write_table(folder: Path, steps: int | str = 1000, extra: str = "") -> Path:
     (folder / "tiny.yaml").write_text(TINY_TREE)
     shutil.copyfile(TREES / "exp1_bt.yaml", folder / "bt.yaml")
     path = folder / "table.yaml"
-    path.write_text(TABLE.format(bt="bt.yaml", steps=steps))
+    path.write_text(TABLE.format(bt="bt.yaml", steps=steps, extra=extra))
     return path
 
 
-def outcomes(table: Path, out: Path, **options) -> list[tuple[str, str]]:
-    lines: list[str] = []
+def outcomes(table: Path, out: Path, lines: list[str] | None = None, **options) -> list:
+    lines = [] if lines is None else lines
     result = run_experiment(load_table(table), RunOptions(out, **options), lines.append)
-    return [(o.row, o.status) for o in result]
+    return [(o.row, o.seed, o.status) for o in result]
 
 
-def test_both_rows_run_then_are_kept(tmp_path: Path) -> None:
+def stored(out: Path, row: str, seed: int) -> dict:
+    return json.loads((out / "results" / row / f"seed_{seed}.json").read_text())
+
+
+def test_every_seed_trains_plays_its_block_then_is_kept(tmp_path: Path) -> None:
     table, out = write_table(tmp_path), tmp_path / "out"
-    assert outcomes(table, out) == [("plain_bt", "done"), ("tiny_ppo", "done")]
-    result = json.loads((out / "results" / "tiny_ppo.json").read_text())
-    assert result["trained_steps"] >= 2000
-    assert result["summary"]["episodes"] == 6
-    assert result["run_dir"] == "runs/tiny_ppo"
-    assert (out / "runs" / "tiny_ppo" / "metrics.csv").is_file()
-    first = (out / "results" / "tiny_ppo.json").read_bytes()
-    assert outcomes(table, out) == [("plain_bt", "kept"), ("tiny_ppo", "kept")]
-    assert (out / "results" / "tiny_ppo.json").read_bytes() == first
+    assert outcomes(table, out) == DONE
+    first, second = stored(out, "tiny_ppo", 3), stored(out, "tiny_ppo", 5)
+    assert first["trained_steps"] >= 1000 and first["run_dir"] == "runs/tiny_ppo/seed_3"
+    blocks = [(r["greedy"]["first_episode"], r["greedy"]["episodes"]) for r in (first, second)]
+    assert blocks == [(0, 3), (3, 3)]
+    assert first["stochastic"]["stochastic"] is True and first["greedy"]["stochastic"] is False
+    script = stored(out, "plain_bt", 3)
+    assert (script["greedy"]["episodes"], script["stochastic"], script["run_dir"]) == (
+        6,
+        None,
+        None,
+    )
+    # every row plays episodes 0-5 of the one evaluation seed: the same placements
+    _, whole = evaluate(str(tmp_path / "bt.yaml"), 6, seed=4, envs=2)
+    _, block = evaluate(str(out / "runs" / "tiny_ppo" / "seed_5"), 3, seed=4, first_episode=3)
+    with np.load(out / "results" / "plain_bt" / "seed_3.npz") as data:
+        np.testing.assert_array_equal(data["greedy_scores"], whole.scores)
+    with np.load(out / "results" / "tiny_ppo" / "seed_5.npz") as data:
+        np.testing.assert_array_equal(data["greedy_times"], block.times)
+    saved = (out / "results" / "tiny_ppo" / "seed_5.json").read_bytes()
+    assert outcomes(table, out) == KEPT
+    assert (out / "results" / "tiny_ppo" / "seed_5.json").read_bytes() == saved
 
 
 def test_a_failing_row_keeps_the_first_and_a_rerun_resumes(tmp_path: Path) -> None:
     table, out = write_table(tmp_path), tmp_path / "out"
     (tmp_path / "tiny.yaml").write_text(TINY_TREE.replace("target: fire", "target: fyre"))
-    assert outcomes(table, out) == [("plain_bt", "done"), ("tiny_ppo", "failed")]
+    assert [o[2] for o in outcomes(table, out)] == ["done", "failed", "failed"]
     (tmp_path / "tiny.yaml").write_text(TINY_TREE)
-    assert outcomes(table, out) == [("plain_bt", "kept"), ("tiny_ppo", "done")]
+    assert outcomes(table, out) == [("plain_bt", 3, "kept"), *DONE[1:]]
 
 
-def test_an_interrupted_training_resumes_from_its_checkpoint(tmp_path: Path) -> None:
+def test_a_finished_seed_is_kept_when_the_next_is_interrupted(tmp_path: Path) -> None:
     table, out = write_table(tmp_path), tmp_path / "out"
-    options = {"only": ("tiny_ppo",)}
-    assert outcomes(table, out, budget_scale=0.5, **options) == [("tiny_ppo", "done")]
-    checkpoints = sorted(p.name for p in (out / "runs" / "tiny_ppo" / "checkpoints").iterdir())
-    # the same run directory, trained on: as if the first attempt had stopped at 1000 steps
-    config_path = out / "results" / "tiny_ppo.training.json"
-    record = json.loads(config_path.read_text())
-    record["config"]["steps"] = 2000
-    config_path.write_text(json.dumps(record))
-    (out / "results" / "tiny_ppo.json").unlink()
+    assert outcomes(table, out, only=("tiny_ppo",)) == DONE[1:]
+    # as if the second seed had stopped after its training: its result was never written
+    (out / "results" / "tiny_ppo" / "seed_5.json").unlink()
     lines: list[str] = []
-    run_experiment(load_table(table), RunOptions(out, **options), lines.append)
-    assert "tiny_ppo: resuming at 1000 (2000 steps)" in lines
-    after = sorted(p.name for p in (out / "runs" / "tiny_ppo" / "checkpoints").iterdir())
-    assert after[: len(checkpoints)] == checkpoints and len(after) > len(checkpoints)
+    assert outcomes(table, out, lines, only=("tiny_ppo",)) == [KEPT[1], DONE[2]]
+    assert not any("tiny_ppo seed 5: training" in line for line in lines)
+    assert "tiny_ppo seed 5: evaluating episodes 3-5 (greedy)" in lines
+
+
+def test_more_seeds_than_episodes_is_a_diagnostic(tmp_path: Path) -> None:
+    table, out = write_table(tmp_path), tmp_path / "out"
+    message = f"{table}:1:1: error: --episodes 1: fewer episodes than seeds (2) (give at least 2 "
+    message += "episodes: each seed plays its share of them)"
+    with pytest.raises(DiagnosticError, match=f"^{re.escape(message)}$"):
+        outcomes(table, out, episodes=1)
 
 
 def test_command_writes_the_table_beside_the_paper(tmp_path: Path, capsys) -> None:
@@ -117,26 +142,34 @@ def test_command_writes_the_table_beside_the_paper(tmp_path: Path, capsys) -> No
         main(["experiment", str(table), "--out", str(out), "--episodes", "4"])
     assert exited.value.code == 0
     printed = capsys.readouterr().out
-    assert "learning beats the script: " in printed
+    assert "learning beats the script: greedy: " in printed
     with (out / "table.csv").open() as handle:
         rows = list(csv.DictReader(handle))
-    assert [(r["row"], r["model"], r["paper_score"], r["episodes"]) for r in rows] == [
-        ("plain_bt", "BT", "92.4365", "4"),
-        ("tiny_ppo", "BT_ppo", "96.5513", "4"),
-    ]
-    assert rows[1]["budget"] == "2000" and rows[0]["budget"] == "0"
+    assert [(r["row"], r["model"], r["paper_score"], r["episodes"], r["seeds_done"])
+            for r in rows] == [("plain_bt", "BT", "92.4365", "4", "1"),
+                               ("tiny_ppo", "BT_ppo", "96.5513", "4", "2")]  # fmt: skip
+    assert rows[1]["budget"] == "1000" and rows[0]["budget"] == "0"
+    seed_means = [stored(out, "tiny_ppo", seed)["stochastic"]["score_mean"] for seed in (3, 5)]
+    assert float(rows[1]["score_stochastic"]) == pytest.approx(np.mean(seed_means))
+    assert float(rows[1]["score_stochastic_spread"]) == pytest.approx(np.std(seed_means, ddof=1))
+    assert (
+        rows[0]["score_stochastic"] == rows[0]["score_greedy"] and not rows[0]["time_greedy_spread"]
+    )
     document = json.loads((out / "table.json").read_text())
-    scores = {r["row"]: r["score_mean"] for r in document["rows"]}
-    verdicts = [(c["text"], c["verdict"]) for c in document["claims"]]
-    beats = "holds" if scores["tiny_ppo"] > scores["plain_bt"] else "does not hold"
-    positive = scores["plain_bt"] > 0 >= scores["tiny_ppo"]
-    assert verdicts == [
-        ("learning beats the script", beats),
-        ("only the script scores positive", "holds" if positive else "does not hold"),
-    ]
+    beats = document["claims"][0]
+    comparison = beats["modes"]["greedy"]["comparisons"][0]
+    assert (comparison["row"], comparison["other"], comparison["metric"]) == (
+        "tiny_ppo",
+        "plain_bt",
+        "score",
+    )
+    assert comparison["low"] <= comparison["difference"] <= comparison["high"]
     markdown = (out / "table.md").read_text()
     assert markdown.startswith("# Tiny table\n")
-    assert "| Exp | Model | Paper S | Paper T | Paper train | Mean S |" in markdown
+    assert (
+        "| Exp | Model | Paper S | Paper T | Paper train | S greedy | S stochastic | T greedy | "
+        "T stochastic | Seeds | Train | Wall (min) |" in markdown
+    )
     assert "| 1 | BT | 92.4365 | 13.2821 | - |" in markdown
     for figure in ("training_1.png", "scores_1.png"):
         assert (out / "figures" / figure).read_bytes().startswith(b"\x89PNG")

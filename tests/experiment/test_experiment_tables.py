@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 OWN_TREES = (
     "exp1_sac", "exp1_bt_sac", "exp1_option_ppo", "exp1_option_pre", "exp2_ppo", "exp2_sac",
     "exp2_bt_ppo", "exp3_ppo", "exp3_sac", "exp3_mixed", "coins_bt_ppo",
-    "coins_bt_ppo_curiosity",
+    "coins_bt_ppo_curiosity", "exp1_bt_nearest",
 )  # fmt: skip
 GOOD = """\
 mdrlbt_experiment: 1
@@ -39,7 +39,7 @@ def folder(tmp_path: Path) -> Path:
 BAD_TABLES = [
     (GOOD.replace("steps: 10", "stepz: 10"),
      "5:59: error: unknown key 'stepz' in rows.1 (did you mean 'steps'? valid: after, "
-     "experiment, id, init_from, model, paper, steps, tree)"),
+     "experiment, id, init_from, model, paper, seeds, steps, tree)"),
     (GOOD.replace("mdrlbt_experiment: 1", "mdrlbt_experiment: 2"),
      "1:20: error: mdrlbt_experiment: Input should be 1"),
     (GOOD.replace("id: b", "id: a"),
@@ -56,7 +56,8 @@ BAD_TABLES = [
      "'steps:' (a trained run))"),
     (GOOD.replace(", steps: 10", ""),
      "5:10: error: row 'b': its tree has learning nodes but no training budget (give the row "
-     "'steps: N' (control steps to train))"),
+     "'steps: N' (control steps to train), or start every brain from a trained row with "
+     "'init_from:')"),
     (GOOD.replace("tree: bt.yaml", "tree: nope.yaml"),
      "4:45: error: tree: no such file 'nope.yaml' (paths are relative to the table file's "
      "folder ({folder}))"),
@@ -68,7 +69,23 @@ BAD_TABLES = [
     (GOOD + "claims:\n  - {text: x, kind: beats, rows: [a], others: [bb]}\n",
      "7:48: error: others: unknown row 'bb' (did you mean 'b'? valid: a, b)"),
     (GOOD + "claims:\n  - {text: x, kind: wins, rows: [a]}\n",
-     "7:21: error: claims.0.kind: Input should be 'beats' or 'only_positive'"),
+     "7:21: error: claims.0.kind: Input should be 'beats', 'faster' or 'only_positive'"),
+    (GOOD.replace("steps: 10", "steps: 10, seeds: [1, 2, 1]"),
+     "5:77: error: seeds: 1 listed twice (list every training seed once)"),
+    (GOOD.replace("tree: bt.yaml", "tree: bt.yaml, seeds: [0, 1]"),
+     "4:61: error: row 'a' trains nothing: it is evaluated once, with one seed (give it one "
+     "seed, or none)"),
+    (GOOD.replace("steps: 10", "steps: 10, seeds: [-1]"),
+     "5:78: error: rows.1.seeds.0: Input should be greater than or equal to 0"),
+    (GOOD + "  - {id: c, experiment: 1, model: pre, tree: ppo.yaml, seeds: [0, 5],\n"
+     "     init_from: {navigator: b}}\n",
+     "7:29: error: init_from.navigator: row 'b' has no seed 5 (each seed starts from the same "
+     "seed of 'b' (its seeds: 0, 1, 2))"),
+    (GOOD.replace("steps: 10", "steps: 10, seeds: [0, 1]") + "  - {id: c, experiment: 1, "
+     "model: c, tree: ppo.yaml, steps: 5}\nclaims:\n  - {text: x, kind: beats, rows: [b], "
+     "others: [c, a]}\n",
+     "8:34: error: claim 'x': its rows have different numbers of seeds (b 2, c 3, a 1) (rows "
+     "compared seed by seed need as many seeds each (or one))"),
     (GOOD.replace("name: t", "name: !!python/object:os.system t"),
      "2:7: error: name: YAML tag '!!python/object:os.system' is not allowed (write plain "
      "values: mappings, lists, numbers and strings)"),
@@ -95,7 +112,7 @@ def test_command_prints_diagnostics_and_exits_2(folder: Path, capsys) -> None:
     assert exited.value.code == 2
     assert capsys.readouterr().err == (
         f"{path}:5:59: error: unknown key 'stepz' in rows.1 (did you mean 'steps'? valid: "
-        "after, experiment, id, init_from, model, paper, steps, tree)\n"
+        "after, experiment, id, init_from, model, paper, seeds, steps, tree)\n"
     )
 
 
@@ -108,6 +125,14 @@ def test_unknown_only_row_is_a_diagnostic(folder: Path, capsys) -> None:
     assert capsys.readouterr().err == (
         f"{path}:1:1: error: --only: the table has no row 'bb' (did you mean 'b'? valid: a, b)\n"
     )
+
+
+def test_a_row_started_from_trained_rows_may_train_nothing(folder: Path) -> None:
+    path = folder / "table.yaml"
+    path.write_text(GOOD + "  - {id: c, experiment: 1, model: c, tree: ppo.yaml, "
+                    "init_from: {navigator: b}}\n")  # fmt: skip
+    loaded = load_table(path)
+    assert [loaded.table.seeds(row) for row in loaded.table.rows] == [[0], [0, 1, 2], [0, 1, 2]]
 
 
 def test_table1_loads_and_names_every_tree_once() -> None:
@@ -135,12 +160,15 @@ def test_tree_prepares_for_training(name: str) -> None:
     assert prepared.specs
 
 
-def test_option_pre_navigator_matches_bt_ppo() -> None:
-    """Option_pre starts from BT_ppo's navigator: the same observations and network."""
-    pre = load_document(str(ROOT / "trees" / "exp1_option_pre.yaml")).brains["navigator"]
+@pytest.mark.parametrize("name", ["exp1_option_pre", "exp1_bt_nearest"])
+def test_navigator_matches_bt_ppo(name: str) -> None:
+    """Option_pre and nearest-first start from BT_ppo's navigator: the same observations and
+    network, frozen."""
+    pre = load_document(str(ROOT / "trees" / f"{name}.yaml")).brains["navigator"]
     ppo = load_document(str(ROOT / "trees" / "exp1_bt_ppo.yaml")).brains["navigator"]
     for field in ("observations", "actions", "network_settings"):
         assert pre.settings.get(field) == ppo.settings.get(field), field
+    assert pre.settings.get("frozen") is True
 
 
 @pytest.mark.parametrize(
