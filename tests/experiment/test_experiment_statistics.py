@@ -54,12 +54,13 @@ def verdict(kind: str, **scores: np.ndarray) -> str:
 
 
 BASE = RNG.normal(90.0, 5.0, size=900)
+NOISE = RNG.normal(0.0, 1.0, size=900)
 
 
 @pytest.mark.parametrize(("kind", "mine", "expected"), [
     ("beats", BASE + 1.0, "greedy: holds; stochastic: holds"),
     ("beats", BASE - 1.0, "greedy: does not hold; stochastic: does not hold"),
-    ("beats", BASE + RNG.normal(0.0, 1.0, size=900), "greedy: not resolved; stochastic: not resolved"),
+    ("beats", BASE + NOISE, "greedy: not resolved; stochastic: not resolved"),
     ("faster", BASE + 1.0, "greedy: holds; stochastic: holds"),  # more score, less time here
     ("faster", BASE - 1.0, "greedy: does not hold; stochastic: does not hold"),
 ])  # fmt: skip
@@ -70,7 +71,9 @@ def test_a_claim_holds_only_beyond_its_interval(kind: str, mine: np.ndarray, exp
 def test_paired_episodes_resolve_a_small_gain_hidden_by_the_placements() -> None:
     """The placements vary the scores by ±5, the gain is 0.2 on every one: paired, it shows."""
     assert verdict("beats", mine=BASE + 0.2, script=BASE) == "greedy: holds; stochastic: holds"
-    shuffled = np.random.default_rng(3).permutation(BASE)  # the same scores on other placements: no pairing
+    shuffled = np.random.default_rng(3).permutation(
+        BASE
+    )  # the same scores on other placements: no pairing
     assert verdict("beats", mine=shuffled + 0.2, script=BASE).startswith("greedy: not resolved")
 
 
