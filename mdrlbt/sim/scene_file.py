@@ -96,8 +96,13 @@ def _elements(root: XElement) -> list[XElement]:
     return found
 
 
+MAX_SCENE_FILES = 64
+"""A scene and its ``<include>`` files; more are refused (an include loop is one)."""
+
+
 def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
-    """Every problem found in the text of ``loaded``'s scene file (none: MuJoCo may load it)."""
+    """Every problem found in the text of ``loaded``'s scene file and of the files it
+    includes (none: MuJoCo may load them)."""
     path = scene_path(loaded)
     if not path.exists():
         return [
@@ -108,6 +113,26 @@ def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
                 code="scene-missing",
             )
         ]
+    problems: list[Diagnostic] = []
+    pending, read = [path], 0
+    while pending and read < MAX_SCENE_FILES:
+        problems += _file_problems(pending.pop(0), path.parent, pending)
+        read += 1
+    if pending:
+        problems.append(
+            Diagnostic(
+                SourcePos(str(path), 1, 1),
+                f"more than {MAX_SCENE_FILES} files included",
+                "check the <include> elements for a loop",
+                code="scene-include",
+            )
+        )
+    return problems
+
+
+def _file_problems(path: Path, folder: Path, pending: list[Path]) -> list[Diagnostic]:
+    """The problems of one MJCF file; the files it includes go to ``pending`` (MuJoCo reads
+    them from the main scene's folder)."""
     try:
         source = read_source(str(path), SCENE_FILES)
     except DiagnosticError as error:
@@ -125,6 +150,21 @@ def scene_text_problems(loaded: LoadedTask) -> list[Diagnostic]:
             )
         ]
     for element in _elements(root):
+        included = element.attrs.get("file") if element.tag == "include" else None
+        if included is not None:
+            target = folder / included.value
+            if target.is_file():
+                pending.append(target)
+            else:
+                problems.append(
+                    Diagnostic(
+                        included.value_pos or included.pos,
+                        f"<include> file {included.value!r} "
+                        + ("is not a regular file" if target.exists() else "does not exist"),
+                        f"looked for {target}",
+                        code="scene-include",
+                    )
+                )
         for name, attribute in element.attrs.items():
             if element.tag == "option" and name == "timestep":
                 found = timestep_problem(attribute.value, attribute.value_pos or attribute.pos)

@@ -2,10 +2,13 @@
 
 The compiler knows node types and ports, not scenarios. These checks read the scenario's
 task.yaml (``scenario_catalog``) and report, each at its place in the tree file with the
-valid choices: an unknown scenario; a scenario node's task, item or object (and each name
-of ``SetNearest``'s list) that the scenario does not have; a ``Learn`` node's goal and
-target; a brain's observation groups and action space. ``scenario_checks`` runs them all
-(``mdrlbt validate`` and ``eval``); ``check_scenario_names`` also serves training.
+valid choices: an unknown scenario (a built-in name, or a path read from the tree file's
+folder: ``scenario_task_file``); a scenario node's task, item or object (and each name of
+``SetNearest``'s list) that the scenario does not have; a ``Learn`` node's goal and target;
+a brain's observation groups and action space; path-finding nodes beside continuous
+brains; brains whose buffers cannot fit in memory. ``scenario_checks`` runs them all, with
+the text checks of the scenario's scene (``mdrlbt validate`` and ``eval``);
+``check_scenario_names`` and ``check_navigation_actions`` also serve training.
 """
 
 from __future__ import annotations

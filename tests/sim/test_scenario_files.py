@@ -3,6 +3,7 @@ at its place in the scenario's own files, never a traceback or an endless run.""
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -263,4 +264,24 @@ def test_a_ray_fan_larger_than_ml_agents_allows_is_refused(tmp_path: Path) -> No
         load_task(task)
     assert _diagnostics(raised) == [
         f"{task}:34:23: error: rays.rays_per_direction: Input should be less than or equal to 50"
+    ]
+
+
+def test_the_files_a_scene_includes_are_checked_too(tmp_path: Path) -> None:
+    folder = _copy(tmp_path / "mine")
+    scene = folder / "scene.xml"
+    _edit(
+        scene,
+        "  <worldbody>",
+        '  <include file="parts.xml"/>\n  <include file="zero"/>\n  <worldbody>',
+    )
+    (folder / "parts.xml").write_text('<mujoco>\n  <option timestep="inf"/>\n</mujoco>\n')
+    os.symlink("/dev/zero", folder / "zero")
+    with pytest.raises(DiagnosticError) as raised:
+        World(folder, n_envs=1)
+    assert _diagnostics(raised) == [
+        f"{scene}:17:18: error: <include> file 'zero' is not a regular file (looked for "
+        f"{folder / 'zero'})",
+        f"{folder / 'parts.xml'}:2:21: error: option timestep must be a finite number of "
+        "seconds above 0, got 'inf' (e.g. <option timestep=\"0.02\"/>)",
     ]
