@@ -173,3 +173,29 @@ def test_command_writes_the_table_beside_the_paper(tmp_path: Path, capsys) -> No
     assert "| 1 | BT | 92.4365 | 13.2821 | - |" in markdown
     for figure in ("training_1.png", "scores_1.png"):
         assert (out / "figures" / figure).read_bytes().startswith(b"\x89PNG")
+
+
+def test_a_row_started_from_a_trained_row_is_evaluated_seed_by_seed(tmp_path: Path) -> None:
+    """A frozen copy of tiny_ppo's navigator, 0 steps: each seed starts from the same seed of
+    tiny_ppo, so it plays its block exactly as tiny_ppo's seed does."""
+    table = write_table(tmp_path)
+    frozen = TINY_TREE.replace("num_layers: 1}\n", "num_layers: 1}\n    frozen: true\n")
+    (tmp_path / "frozen.yaml").write_text(frozen)
+    text = table.read_text().replace(
+        "claims:\n",
+        "  - {id: copied, experiment: 1, model: c, "
+        "tree: frozen.yaml, init_from: {navigator: tiny_ppo}}\nclaims:\n",
+    )
+    table.write_text(text)  # fmt: skip
+    out = tmp_path / "out"
+    assert outcomes(table, out, only=("copied",)) == [*DONE[1:], ("copied", 3, "done"),
+                                                      ("copied", 5, "done")]  # fmt: skip
+    for seed in (3, 5):
+        assert stored(out, "copied", seed)["trained_steps"] == 0
+        results = out / "results"
+        with (
+            np.load(results / "copied" / f"seed_{seed}.npz") as copy,
+            np.load(results / "tiny_ppo" / f"seed_{seed}.npz") as source,
+        ):
+            for key in ("greedy_scores", "greedy_times", "stochastic_times"):
+                np.testing.assert_array_equal(copy[key], source[key])
