@@ -223,6 +223,7 @@ class PPO:
             # Over the whole buffer, as ML-Agents does (SB3 normalizes each minibatch).
             advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
         history: list[torch.Tensor] = []
+        log_ratios: list[torch.Tensor] = []
         signal_losses: list[float] = []
         columns = [obs, actions, old_log_probs, advantages, returns, old_values, next_obs]
         for _ in range(hp.num_epoch):
@@ -245,7 +246,7 @@ class PPO:
                     mb_values,
                     epsilon,
                 )
-                policy_loss, value_loss, entropy, approx_kl, clip_fraction = losses
+                policy_loss, value_loss, entropy, log_ratio = losses
                 loss = policy_loss + 0.5 * value_loss - beta * entropy
                 if not np.isfinite(loss.item()):
                     self._raise_diverged(losses[:3])
@@ -253,15 +254,18 @@ class PPO:
                 loss.backward()
                 self.gradients.clip_norm(hp.max_grad_norm)
                 fused_adam_step(self.optimizer)
-                history.append(torch.stack(losses).detach())
+                history.append(torch.stack(losses[:3]).detach())
+                log_ratios.append(log_ratio)
                 if self.signals:
                     signal_losses.append(self._update_signals(mb_obs, mb_actions, mb_next))
         max_entropy = self._uniform_entropy(masks, size)
         explained = explained_variance(old_values[:, 0], returns[:, 0])
         self.normalizer.update(buf.obs[:size])
         buf.clear()
-        # One reduction per update: the minibatches only stacked their statistics.
-        means = torch.cat([torch.stack(history).mean(0), explained.view(1)]).tolist()
+        # One reduction per update: the minibatches only kept their losses and log-ratios.
+        ratio_statistics = _ratio_statistics(torch.cat(log_ratios), epsilon)
+        means = torch.cat([torch.stack(history).mean(0), ratio_statistics, explained.view(1)])
+        means = means.tolist()
         policy_mean, value_mean, entropy_mean, kl_mean, clipped_mean, explained_value = means
         fraction = {} if max_entropy is None else {"entropy_fraction": entropy_mean / max_entropy}
         return {
@@ -301,9 +305,9 @@ class PPO:
         returns: torch.Tensor,
         old_values: torch.Tensor,
         eps: float,
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Clipped surrogate loss, value loss (summed over heads), mean entropy, and two
-        statistics without gradient: approx-KL(π_old ‖ π) and the share of clipped ratios."""
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Clipped surrogate loss, value loss (summed over heads), mean entropy, and the
+        log-ratios log π/π_old without gradient (for ``_ratio_statistics``)."""
         out, values = self.network.split(self.network(obs))
         if self.space.discrete:
             log_probs_all = torch.log_softmax(masked_logits(out, masks), -1)
@@ -315,16 +319,12 @@ class PPO:
             entropy = gaussian_entropy(log_std).mean()
         log_ratio = log_probs - old_log_probs
         ratio = torch.exp(log_ratio)
-        with torch.no_grad():
-            # Schulman's unbiased low-variance estimator, as CleanRL logs it.
-            approx_kl = ((ratio - 1.0) - log_ratio).mean()
-            clip_fraction = ((ratio - 1.0).abs() > eps).float().mean()
         surrogate = torch.min(ratio * advantages, ratio.clamp(1.0 - eps, 1.0 + eps) * advantages)
         value_error = (values - returns).pow(2)
         if self.hp.clip_value:
             clipped = old_values + (values - old_values).clamp(-eps, eps)
             value_error = torch.max(value_error, (clipped - returns).pow(2))
-        return -surrogate.mean(), value_error.sum(-1).mean(), entropy, approx_kl, clip_fraction
+        return -surrogate.mean(), value_error.sum(-1).mean(), entropy, log_ratio.detach()
 
     def _update_signals(
         self, obs: torch.Tensor, actions: torch.Tensor, next_obs: torch.Tensor
@@ -364,3 +364,12 @@ def explained_variance(values: torch.Tensor, returns: torch.Tensor) -> torch.Ten
         return torch.tensor(float("nan"))
     ratio = (returns - values).var(unbiased=False) / returns_variance
     return torch.where(returns_variance > 0, 1.0 - ratio, float("nan"))
+
+
+def _ratio_statistics(log_ratio: torch.Tensor, eps: float) -> torch.Tensor:
+    """[approx-KL(π_old ‖ π), share of ratios outside 1 ± ε] over every minibatch row of an
+    update: Schulman's low-variance estimator (ρ − 1) − log ρ, as CleanRL logs it."""
+    ratio = log_ratio.exp()
+    approx_kl = ((ratio - 1.0) - log_ratio).mean()
+    clip_fraction = ((ratio - 1.0).abs() > eps).float().mean()
+    return torch.stack([approx_kl, clip_fraction])

@@ -11,6 +11,8 @@ the valid ones.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import torch
 
@@ -38,6 +40,7 @@ class DiscreteSAC(OffPolicyLearner):
         self.bind_actor_critic(
             mlp(obs_size, space.size, net, out_gain=0.01), TwinCritic(obs_size, space.size, net)
         )
+        self.uniform_entropy = math.log(space.size)
 
     def act(
         self,
@@ -83,10 +86,11 @@ class DiscreteSAC(OffPolicyLearner):
         min_q = q_all.detach().min(0).values
         actor_loss = (pi * (alpha * log_pi - min_q)).sum(-1).mean()
         mean_entropy = entropy.detach().mean()
+        # of the uniform policy over each row's allowed actions (ratio of the means)
+        uniform = self.uniform_entropy if batch.masks is None else torch.log(valid).mean()
         statistics = {
             "q_mean": q.detach().mean(),
             "entropy": mean_entropy,
-            # of the uniform policy over each row's allowed actions (ratio of the means)
-            "entropy_fraction": mean_entropy / torch.log(torch.as_tensor(valid)).mean(),
+            "entropy_fraction": mean_entropy / uniform,
         }
         return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha, statistics)
