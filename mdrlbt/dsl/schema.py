@@ -23,6 +23,7 @@ from mdrlbt.dsl.names import NAME_PATTERN
 from mdrlbt.dsl.node_models import CATEGORIES, DIRECTIONS
 from mdrlbt.dsl.yaml_loader import WRAPPER_ELEMENTS
 from mdrlbt.rl.config import BrainSettings, PPOHyperparameters, SACHyperparameters
+from mdrlbt.sim.task_loader import OBSERVATION_GROUPS
 
 SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 NAME = f"^{NAME_PATTERN.pattern}$"
@@ -160,6 +161,8 @@ def _brain_defs() -> dict[str, Any]:
         defs.update(schema.pop("$defs", {}))
         defs[model.__name__] = schema
     brain = defs["BrainSettings"]
+    # the groups are the same in every scenario: an editor can complete them
+    brain["properties"]["observations"]["items"] = {"enum": list(OBSERVATION_GROUPS)}
     brain["allOf"] = [
         {
             "if": {"properties": {"algorithm": {"const": algorithm}}},

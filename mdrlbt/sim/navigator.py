@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from mdrlbt.sim.geometry import FloatArray, Walls
 from mdrlbt.sim.navigation import UNREACHABLE, NavGrid, build_grid, segments_clear
 from mdrlbt.sim.steering import SteeringGains, steer
 from mdrlbt.sim.task_rules import open_tasks
@@ -54,6 +55,45 @@ def grid_for(world: World) -> NavGrid:
         grid = _GRIDS[key] = build_grid(world.scene.walls, world.config.agent.radius, region=region)
         grid.ensure(np.flatnonzero(grid.free))
     return grid
+
+
+def path_aim(
+    grid: NavGrid, walls: Walls, xy: FloatArray, goal_xy: FloatArray, radius: float
+) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]:
+    """Where agents at ``xy`` (M, 2) head next on their way to ``goal_xy`` (M, 2): the goal
+    itself when a disc of ``radius`` slides straight to it clear of the walls, else the
+    farthest of the next ``LOOKAHEAD_HOPS`` cells of the shortest path that it slides
+    straight to. Returns the aims (M, 2); the metres left from each aim to its goal along
+    the path (0 when the aim is the goal); and whether the goal is unreachable from the
+    agent's cell (then the aim is the goal and the rest 0, as if the way were straight)."""
+    aim = goal_xy.copy()
+    rest = np.zeros(len(xy))
+    direct = segments_clear(walls, xy, goal_xy, radius)
+    stuck = np.zeros(len(xy), dtype=bool)
+    if direct.all():
+        return aim, rest, stuck
+    detour = np.flatnonzero(~direct)
+    start = grid.free_cell_of(xy[detour])
+    target = grid.free_cell_of(goal_xy[detour])
+    grid.ensure(target)
+    hops = np.empty((len(detour), LOOKAHEAD_HOPS), dtype=np.intp)
+    cell = start
+    for hop in range(LOOKAHEAD_HOPS):
+        cell = np.where(cell == UNREACHABLE, UNREACHABLE, grid.next_cell[target, cell])
+        hops[:, hop] = cell
+    lost = hops[:, 0] == UNREACHABLE
+    stuck[detour] = lost
+    centres = grid.centres[np.maximum(hops, 0)]
+    visible = segments_clear(walls, xy[detour, None, :], centres, radius)
+    visible[:, 0] = True  # the next hop is a neighbour: always take at least that one
+    farthest = LOOKAHEAD_HOPS - 1 - np.argmax(visible[:, ::-1], axis=1)
+    chosen = np.arange(len(detour))
+    aim_cell = hops[chosen, farthest]
+    path_left = grid.cell * grid.distance[target, np.maximum(aim_cell, 0)]
+    last_leg = np.hypot(*(goal_xy[detour] - grid.centres[target]).T)
+    aim[detour] = np.where(lost[:, None], goal_xy[detour], centres[chosen, farthest])
+    rest[detour] = np.where(lost, 0.0, path_left + last_leg)
+    return aim, rest, stuck
 
 
 class Navigator:
@@ -117,38 +157,12 @@ class Navigator:
             self._episode[fresh] = world.episode[fresh]
         xy = world.agent_xy[rows]
         goal_xy = world.state.object_xy[rows, self.goal[rows]]
-        aim, stuck = self._path_aim(xy, goal_xy)
+        aim, _, stuck = path_aim(self.grid, world.scene.walls, xy, goal_xy, self.path_radius)
         self.unreachable[rows] = stuck
         aim = self._around_rule_zones(rows, xy, aim)
         self.actions[rows] = steer(
             xy, world.agent_yaw[rows], world.agent_velocity[rows], aim, self.gains
         )
-
-    def _path_aim(
-        self, xy: np.ndarray, goal_xy: np.ndarray
-    ) -> tuple[np.ndarray, npt.NDArray[np.bool_]]:
-        grid, walls = self.grid, self.world.scene.walls
-        aim = goal_xy.copy()
-        direct = segments_clear(walls, xy, goal_xy, self.path_radius)
-        stuck = np.zeros(len(xy), dtype=bool)
-        if direct.all():
-            return aim, stuck
-        detour = np.flatnonzero(~direct)
-        start = grid.free_cell_of(xy[detour])
-        target = grid.free_cell_of(goal_xy[detour])
-        grid.ensure(target)
-        hops = np.empty((len(detour), LOOKAHEAD_HOPS), dtype=np.intp)
-        cell = start
-        for hop in range(LOOKAHEAD_HOPS):
-            cell = np.where(cell == UNREACHABLE, UNREACHABLE, grid.next_cell[target, cell])
-            hops[:, hop] = cell
-        stuck[detour] = hops[:, 0] == UNREACHABLE
-        centres = grid.centres[np.maximum(hops, 0)]
-        visible = segments_clear(walls, xy[detour, None, :], centres, self.path_radius)
-        visible[:, 0] = True  # the next hop is a neighbour: always take at least that one
-        farthest = LOOKAHEAD_HOPS - 1 - np.argmax(visible[:, ::-1], axis=1)
-        aim[detour] = centres[np.arange(len(detour)), farthest]
-        return aim, stuck
 
     def _around_rule_zones(self, rows: np.ndarray, xy: np.ndarray, aim: np.ndarray) -> np.ndarray:
         world = self.world

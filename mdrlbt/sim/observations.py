@@ -14,7 +14,14 @@ target     the copy's current target object (set by the tree, ``set_target``):  
            body-frame offset x, y, distance, 1 if a target is set and visible
 tasks      1 per task done, then 1 per task required in this episode              2 T
 targets    every object, as ``target``: offset x, y, distance, visible            4 O
+waypoint   the path planner's aim toward the copy's target (``waypoints``):       5
+           body-frame offset x, y, distance, path length left, 1 if shown
+waypoints  every object, as ``waypoint``                                          5 O
 =========  =====================================================================  ==========
+
+Where ``target`` is all zeros (no target set, or hidden), so is ``waypoint``; an object the
+path grid cannot reach gets the straight-line values. The waypoint groups are computed on the
+scene's path grid, built by the first observation of one of them (seconds in fire_rescue_3).
 """
 
 from __future__ import annotations

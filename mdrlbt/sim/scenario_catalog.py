@@ -28,6 +28,9 @@ GOAL_PREDICATES = ("reach", "task", "hold", "complete")
 name, hold an item, or complete every task the episode requires; an empty goal never holds
 (the learning layer's ``training.sim_binding`` implements them)."""
 
+WAYPOINT_SIZE = 5
+"""Values per object of the ``waypoint`` and ``waypoints`` groups (``mdrlbt.sim.waypoints``)."""
+
 NAME_SEPARATOR = ","
 """Between the names of a list port (``SetNearest``'s ``objects``)."""
 
@@ -107,6 +110,8 @@ def group_sizes(ray_width: int, items: int, tasks: int, objects: int) -> dict[st
         "target": 4,
         "tasks": 2 * tasks,
         "targets": 4 * objects,
+        "waypoint": WAYPOINT_SIZE,
+        "waypoints": WAYPOINT_SIZE * objects,
     }
 
 

@@ -17,7 +17,7 @@ from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.yaml_model import Loc, YamlFileKind, did_you_mean, load_yaml_model, position_of
 from mdrlbt.sim.task_config import TaskConfig
 
-OBSERVATION_GROUPS = ("rays", "self", "target", "tasks", "targets")
+OBSERVATION_GROUPS = ("rays", "self", "target", "tasks", "targets", "waypoint", "waypoints")
 WALL_TAG = "wall"
 
 

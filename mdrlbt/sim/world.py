@@ -41,8 +41,8 @@ from mdrlbt.sim.observations import (
 from mdrlbt.sim.placement import Footprints, PlacementError, Region, place
 from mdrlbt.sim.rays import RayFan
 from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR as SCENARIOS_DIR
+from mdrlbt.sim.scenario_catalog import WAYPOINT_SIZE, task_path
 from mdrlbt.sim.scenario_catalog import scenario_names as scenario_names
-from mdrlbt.sim.scenario_catalog import task_path
 from mdrlbt.sim.scene import build_scene
 from mdrlbt.sim.task_loader import load_task
 from mdrlbt.sim.task_rules import (
@@ -53,6 +53,7 @@ from mdrlbt.sim.task_rules import (
     required_tasks,
     score,
 )
+from mdrlbt.sim.waypoints import Waypoints
 
 HIDDEN_Z = -50.0
 """Height of hidden objects: far below the floor, out of every ray's plane."""
@@ -122,6 +123,8 @@ class World:
             name: np.zeros((n_envs, size), dtype=np.float32) for name, size in self.sizes.items()
         }
         self._flat: dict[tuple[str, ...], npt.NDArray[np.float32]] = {}
+        self._waypoints: Waypoints | None = None
+        """Built by the first observation of a waypoint group: the grid takes seconds."""
         try:
             self.reset()
         except PlacementError as error:  # the region cannot hold the footprints it must
@@ -277,21 +280,24 @@ class World:
             out[:, :tasks] = state.done
             out[:, tasks:] = state.required
             return out
-        if name == "targets":
-            per_object = out.reshape(self.n_envs, -1, 4)
-            relative_objects(
-                state.object_xy, state.visible, self.agent_xy, self._cos, self._sin,
-                self.scale, per_object,
-            )  # fmt: skip
-            return out
-        if name == "target":
-            chosen = np.maximum(self.target, 0)
+        if name in ("target", "waypoint"):  # the object the tree set as the copy's target
             rows = np.arange(self.n_envs)
-            xy = state.object_xy[rows, chosen][:, None, :]
+            chosen = np.maximum(self.target, 0)
+            goal_xy = state.object_xy[rows, chosen][:, None, :]
             shown = (state.visible[rows, chosen] & (self.target != NO_TARGET))[:, None]
-            relative_objects(
-                xy, shown, self.agent_xy, self._cos, self._sin, self.scale, out[:, None, :]
-            )
+        else:  # every object
+            goal_xy, shown = state.object_xy, state.visible
+        if name in ("target", "targets"):
+            per_object = out.reshape(self.n_envs, -1, 4)
+            args = (goal_xy, shown, self.agent_xy, self._cos, self._sin, self.scale, per_object)
+            relative_objects(*args)
+            return out
+        if name in ("waypoint", "waypoints"):
+            if self._waypoints is None:
+                self._waypoints = Waypoints(self)
+            per_object = out.reshape(self.n_envs, -1, WAYPOINT_SIZE)
+            args = (goal_xy, shown, self.agent_xy, self._cos, self._sin, self.scale, per_object)
+            self._waypoints.observe(*args)
             return out
         raise KeyError(f"unknown observation group {name!r}; valid: {', '.join(self.sizes)}")
 

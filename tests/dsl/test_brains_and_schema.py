@@ -120,6 +120,9 @@ def test_schema_brains_use_brain_settings_with_hyperparameters_by_algorithm() ->
         {"properties": {"hyperparameters": {"$ref": "#/$defs/PPOHyperparameters"}}},
         {"properties": {"hyperparameters": {"$ref": "#/$defs/SACHyperparameters"}}},
     ]
+    assert brain["properties"]["observations"]["items"] == {
+        "enum": ["rays", "self", "target", "tasks", "targets", "waypoint", "waypoints"]
+    }
     learn = schema["$defs"]["kind_Learn"]["properties"]["Learn"]
     assert learn["required"] == ["brain"]
     assert learn["description"].endswith("(learning node)")

@@ -124,10 +124,21 @@ def test_brain_observation_groups_and_action_spaces_are_checked(tmp_path: Path) 
     )
     assert _checked(tmp_path, text) == [
         "6:26: error: brain 'nav': unknown observation group 'targt' "
-        "(did you mean 'target'? valid: rays, self, target, targets, tasks)",
+        "(did you mean 'target'? valid: rays, self, target, targets, tasks, waypoint, "
+        "waypoints)",
         "7:5: error: brain 'nav': unknown action space 'move5' "
         "(did you mean 'move4'? valid: move4, thrust_turn)",
     ]
+
+
+@pytest.mark.parametrize("groups", ["rays, waypoint, target, self", "waypoints, tasks"])
+def test_waypoint_groups_are_valid_observations(tmp_path: Path, groups: str) -> None:
+    text = (
+        "mdrlbt: 1\nscenario: fire_rescue_3\nbrains:\n  nav:\n    algorithm: ppo\n"
+        f"    observations: [{groups}]\n"
+        "root:\n  Learn: {brain: nav, goal: reach, target: victim1}\n"
+    )
+    assert _checked(tmp_path, text) == []
 
 
 @pytest.mark.parametrize(

@@ -60,7 +60,8 @@ CASES = [
         VALID + "gym: {observations: [rays, selfs]}\n",
         [
             "9:28: error: gym.observations: unknown observation group 'selfs' "
-            "(did you mean 'self'? valid: rays, self, target, targets, tasks)"
+            "(did you mean 'self'? valid: rays, self, target, targets, tasks, waypoint, "
+            "waypoints)"
         ],
     ),
     (

@@ -10,21 +10,27 @@ from mdrlbt.sim.world import World
 
 SCENARIOS = ("fire_rescue_1", "fire_rescue_2", "fire_rescue_3", "coins_2d")
 
-# rays: (2 * rays_per_direction + 1) * (tags + 2); self: 7 + items; tasks: 2 T; targets: 4 O
+# rays: (2 * rays_per_direction + 1) * (tags + 2); self: 7 + items; tasks: 2 T; targets: 4 O;
+# waypoint: 5; waypoints: 5 O
 SIZES = {
-    "fire_rescue_1": {"rays": 11 * 6, "self": 7, "target": 4, "tasks": 6, "targets": 12},
-    "fire_rescue_2": {"rays": 11 * 7, "self": 8, "target": 4, "tasks": 6, "targets": 16},
-    "fire_rescue_3": {"rays": 15 * 11, "self": 10, "target": 4, "tasks": 14, "targets": 40},
-    "coins_2d": {"rays": 9 * 4, "self": 7, "target": 4, "tasks": 8, "targets": 16},
-}
+    "fire_rescue_1": {"rays": 11 * 6, "self": 7, "target": 4, "tasks": 6, "targets": 12,
+                      "waypoint": 5, "waypoints": 15},
+    "fire_rescue_2": {"rays": 11 * 7, "self": 8, "target": 4, "tasks": 6, "targets": 16,
+                      "waypoint": 5, "waypoints": 20},
+    "fire_rescue_3": {"rays": 15 * 11, "self": 10, "target": 4, "tasks": 14, "targets": 40,
+                      "waypoint": 5, "waypoints": 50},
+    "coins_2d": {"rays": 9 * 4, "self": 7, "target": 4, "tasks": 8, "targets": 16,
+                 "waypoint": 5, "waypoints": 20},
+}  # fmt: skip
 
 
 @pytest.mark.parametrize("scenario", SCENARIOS)
 def test_scene_compiles_with_documented_group_sizes(scenario: str) -> None:
     world = World(scenario, n_envs=2, seed=0)
     assert world.sizes == SIZES[scenario]
-    observed = world.observe(["rays", "self", "target", "tasks", "targets"])
-    assert observed.shape == (2, sum(SIZES[scenario].values()))
+    groups = ["rays", "self", "target", "tasks", "targets"]  # waypoints: test_waypoints
+    observed = world.observe(groups)
+    assert observed.shape == (2, sum(SIZES[scenario][g] for g in groups))
     assert observed.dtype == np.float32
 
 
