@@ -14,13 +14,17 @@
 #
 # Fetching is a Learn node with the goal `hold`: it succeeds once the extinguisher is held
 # (at once if it is held already) and fails if it is absent.
+#
+# The navigator observes `waypoint` besides `target`: the straight-line offset of a target
+# behind an interior wall points into the wall; the waypoint is where the grid path planner
+# (MoveTo's) would head next, and how far the way around is.
 mdrlbt: 1
 name: exp3-mixed
 scenario: fire_rescue_3
 brains:
   navigator:                      # shared by all twelve learning action nodes
     algorithm: ppo
-    observations: [rays, target, self]
+    observations: [rays, waypoint, target, self]
     actions: move4
     hyperparameters:
       batch_size: 1024

@@ -2,13 +2,20 @@
 # fire_rescue_3, one learning action node over the whole task (victims and fires, then the
 # criminal, then the door; absent objects, extinguisher compatibility and rule penalties
 # included). Goal `complete`. The paper reports no score: it never scored positive.
+#
+# Observations: as the mixed model's navigator sees the path planner's `waypoint` toward the
+# target its tree chose, this agent sees `waypoints`, the same toward every object (beside
+# `targets`, their straight-line offsets): the same path information around the walls, with
+# the choice of object left to the agent, as the flat model leaves it. Not a waypoint toward
+# "the nearest required object": that would hand the flat agent a planner's choice (and a
+# wrong one under the stage order and extinguisher rules).
 mdrlbt: 1
 name: exp3-sac
 scenario: fire_rescue_3
 brains:
   agent:
     algorithm: sac
-    observations: [rays, self, tasks, targets]
+    observations: [rays, self, tasks, targets, waypoints]
     actions: move4
     hyperparameters:
       batch_size: 256
