@@ -196,26 +196,33 @@ def segments_clear(
     clear of every wall. Each wall box is grown by ``radius`` on every side (square corners,
     so a way passing diagonally close to a corner counts as blocked: safe for navigation)
     and the segment is clipped against it in the wall's frame (slab test)."""
-    if walls.count == 0:
-        return np.ones(start.shape[:-1], dtype=bool)
-    a = _to_wall_frame(walls, start)  # (..., W, 2)
-    along = _to_wall_frame(walls, end) - a
-    grown = walls.half + radius
-    flat = np.abs(along) < 1e-12
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inverse = 1.0 / np.where(flat, 1.0, along)
-        t1 = (-grown - a) * inverse
-        t2 = (grown - a) * inverse
-    inside_slab = np.abs(a) < grown
-    t_low = np.where(flat, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
-    t_high = np.where(flat, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
-    entry = np.maximum(t_low.max(axis=-1), 0.0)
-    leave = np.minimum(t_high.min(axis=-1), 1.0)
-    return (entry > leave).all(axis=-1)
-
-
-def _to_wall_frame(walls: Walls, points: FloatArray) -> FloatArray:
-    offset = points[..., None, :] - walls.centre
-    x = offset[..., 0] * walls.cos + offset[..., 1] * walls.sin
-    y = -offset[..., 0] * walls.sin + offset[..., 1] * walls.cos
-    return np.stack([x, y], axis=-1)
+    shape = np.broadcast_shapes(start.shape, end.shape)[:-1]
+    clear = np.ones(shape, dtype=bool)
+    # One wall at a time over whole arrays: walls are few and rows many, and a reduction over
+    # a short last axis of walls costs numpy far more than these few passes.
+    for wall in range(walls.count):
+        cos, sin = walls.cos[wall], walls.sin[wall]
+        entry = np.zeros(shape)
+        leave = np.ones(shape)
+        from_x = start[..., 0] - walls.centre[wall, 0]
+        from_y = start[..., 1] - walls.centre[wall, 1]
+        to_x = end[..., 0] - walls.centre[wall, 0]
+        to_y = end[..., 1] - walls.centre[wall, 1]
+        local_from = (from_x * cos + from_y * sin, -from_x * sin + from_y * cos)
+        local_to = (to_x * cos + to_y * sin, -to_x * sin + to_y * cos)
+        for axis in (0, 1):
+            a = local_from[axis]
+            along = local_to[axis] - a
+            grown = walls.half[wall, axis] + radius
+            flat = np.abs(along) < 1e-12
+            with np.errstate(divide="ignore", invalid="ignore"):
+                inverse = 1.0 / np.where(flat, 1.0, along)
+                t1 = (-grown - a) * inverse
+                t2 = (grown - a) * inverse
+            inside_slab = np.abs(a) < grown
+            t_low = np.where(flat, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
+            t_high = np.where(flat, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
+            np.maximum(entry, t_low, out=entry)
+            np.minimum(leave, t_high, out=leave)
+        clear &= entry > leave
+    return clear
