@@ -132,13 +132,20 @@ class BrainColumns:
 
 
 class HintWatch:
-    """Collects the rows of a run and returns the hints due at each share of ``budget``
-    (shares already passed at ``start_steps``, as in a resumed run, are not given again)."""
+    """Collects the rows of a run and returns the hints due at each share of ``budget``.
+    A resumed run passes its ``start_steps`` (shares passed by then are not given again) and
+    its earlier rows as ``history``."""
 
-    def __init__(self, brains: Sequence[BrainColumns], budget: int, start_steps: int = 0) -> None:
+    def __init__(
+        self,
+        brains: Sequence[BrainColumns],
+        budget: int,
+        start_steps: int = 0,
+        history: Sequence[Mapping[str, float]] = (),
+    ) -> None:
         self.brains = list(brains)
         self.budget = budget
-        self.rows: list[Mapping[str, float]] = []
+        self.rows: list[Mapping[str, float]] = list(history)
         self.pending = [share for share in SHARES if share * budget > start_steps]
 
     def observe(self, row: Mapping[str, float]) -> list[str]:
@@ -159,13 +166,13 @@ class HintWatch:
         if not any(row.get(f"updates_{brain.name}", 0) for row in self.rows[-1:]):
             return []  # frozen, or not updated yet: nothing to judge
         moved = (
-            has_moved([row["score_mean"] for row in self.rows]),
-            has_moved([row[f"reward_{brain.name}"] for row in self.rows]),
+            has_moved([row.get("score_mean", math.nan) for row in self.rows]),
+            has_moved([row.get(f"reward_{brain.name}", math.nan) for row in self.rows]),
         )
         if True in moved or moved == (None, None):
             return []
         values = {
-            name: _recent_mean([row[f"{name}_{brain.name}"] for row in self.rows])
+            name: _recent_mean([row.get(f"{name}_{brain.name}", math.nan) for row in self.rows])
             for name in brain.diagnostics
         }
         timeouts = _recent_mean([row.get("timeout_rate", math.nan) for row in self.rows])

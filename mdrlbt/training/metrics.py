@@ -11,6 +11,7 @@ column named ``<diagnostic>_<brain>``. TensorBoard gets every statistic of the u
 from __future__ import annotations
 
 import csv
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -87,8 +88,11 @@ class MetricsLog:
             "timeout_rate",
             *(f"{name}_{brain.name}" for brain in self.brains for name in diagnostics_of(brain)),
         ]
+        self.history: list[dict[str, float]] = []
+        """A resumed run's rows up to where it resumes (what the hints judge it by)."""
         if resume and self.path.is_file():
             _align_header(self.path, self.columns)
+            self.history = _rows_up_to(self.path, start_steps)
         else:
             with self.path.open("w", newline="") as out:
                 csv.writer(out).writerow(self.columns)
@@ -165,3 +169,21 @@ def _align_header(path: Path, columns: list[str]) -> None:
         for values in rows[1:]:
             by_name = dict(zip(header, values, strict=False))
             writer.writerow([by_name.get(name, "nan") for name in columns])
+
+
+def _rows_up_to(path: Path, steps: int) -> list[dict[str, float]]:
+    """The file's rows up to ``steps``, as numbers (a value that is not one reads NaN)."""
+    rows = []
+    with path.open(newline="") as source:
+        for values in csv.DictReader(source):
+            row = {name: _number(text) for name, text in values.items() if name is not None}
+            if row.get("steps", math.inf) <= steps:
+                rows.append(row)
+    return rows
+
+
+def _number(text: str | None) -> float:
+    try:
+        return float(text) if text is not None else math.nan
+    except ValueError:
+        return math.nan

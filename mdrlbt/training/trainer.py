@@ -170,7 +170,8 @@ def train(
         run_dir, list(session.brains.values()), resume_from is not None, runner.total_steps
     )
     tally = EpisodeTally(total=episodes)
-    watch = HintWatch([_columns(brain) for brain in metrics.brains], steps, runner.total_steps)
+    columns = [_columns(brain) for brain in metrics.brains]
+    watch = HintWatch(columns, steps, runner.total_steps, metrics.history)
     next_log = (runner.total_steps // log_every + 1) * log_every
     next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}

@@ -162,3 +162,15 @@ def test_a_resumed_run_does_not_repeat_the_shares_it_passed() -> None:
     given = [watch.observe(_row(s, 0.0, -0.2, **STUCK)) for s in range(1400, 4001, 200)]
     assert [bool(hints) for hints in given].count(True) == 1
     assert all("after 50% of the budget (2000 steps)" in hint for hint in given[3])
+
+
+def test_a_resumed_run_is_judged_with_its_earlier_rows() -> None:
+    earlier = [_row(steps, 0.0, -0.2, **STUCK) for steps in range(200, 1801, 200)]
+    alone = HintWatch([NAV], budget=4000, start_steps=1800)
+    assert alone.observe(_row(2000, 0.0, -0.2, **STUCK)) == []  # one row: no verdict
+    resumed = HintWatch([NAV], budget=4000, start_steps=1800, history=earlier)
+    hints = resumed.observe(_row(2000, 0.0, -0.2, **STUCK))
+    assert hints[0] == (
+        "hint: brain 'nav' has not improved after 50% of the budget (2000 steps): "
+        + ENTROPY_PPO.replace("0.97", "0.99")
+    )
