@@ -9,6 +9,7 @@ before what they belong to (a file's top-level comments before ``<root>``), a no
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from mdrlbt.dsl.model import (
@@ -53,12 +54,20 @@ def xml_comment(text: str) -> str:
     return f"<!-- {text} -->" if text else "<!-- -->"
 
 
+PI_TEXT = re.compile(r"<\?(?!xml[\s?])[A-Za-z_][\w.-]*(\s((?!\?>).)*)?\?>", re.IGNORECASE)
+"""A comment that is a processing instruction as written (a YAML file keeps an XML file's
+instructions as comments), other than the reserved ``<?xml ...?>``."""
+
+
+def _comment_or_instruction(text: str) -> str:
+    if isinstance(text, ProcessingInstruction) or PI_TEXT.fullmatch(text):
+        return text
+    return xml_comment(text)
+
+
 def _comments(comments: list[str], depth: int, lines: list[str]) -> None:
     """Comments, and processing instructions as themselves."""
-    lines.extend(
-        INDENT * depth + (text if isinstance(text, ProcessingInstruction) else xml_comment(text))
-        for text in comments
-    )
+    lines.extend(INDENT * depth + _comment_or_instruction(text) for text in comments)
 
 
 def _attrs(pairs: list[tuple[str, str]]) -> str:

@@ -162,3 +162,18 @@ def test_an_output_that_cannot_be_written_is_a_usage_error_before_any_work(
     assert code == 2
     assert f"Invalid value for {option}: {expected}" in error
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.xml"]
+
+
+def test_instructions_come_back_from_yaml_as_instructions(tmp_path: Path) -> None:
+    source = _file(tmp_path, "c.xml", COMMENTED_XML)
+    as_yaml = runner.invoke(cli.app, ["convert", str(source), "--to", "yaml"]).stdout
+    again = runner.invoke(
+        cli.app, ["convert", str(_file(tmp_path, "c.yaml", as_yaml)), "--to", "xml"]
+    )
+    assert again.stdout.splitlines()[:2] == [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<?xml-stylesheet href="tree.xsl" type="text/xsl"?>',
+    ]
+    reserved = _file(tmp_path, "r.yaml", 'root:\n  # <?xml version="1.0"?>\n  AlwaysSuccess\n')
+    written = runner.invoke(cli.app, ["convert", str(reserved), "--to", "xml"]).stdout
+    assert '    <!-- <?xml version="1.0"?> -->' in written.splitlines()
