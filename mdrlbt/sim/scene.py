@@ -194,12 +194,29 @@ def _ray_tags(loaded: LoadedTask, model: mujoco.MjModel, object_bodies: list[int
     return geom_tag
 
 
-def _placement_problems(loaded: LoadedTask, walls: Walls) -> list[Diagnostic]:
-    """The placement region must lie inside the arena (the walls' bounding box), where
-    navigation and the scene's walls are; a scene without walls has no bounds to check."""
+def _arena_bounds(model: mujoco.MjModel, walls: Walls) -> tuple[np.ndarray, np.ndarray]:
+    """The box holding the walls and every finite floor plane (a plane's size is its half
+    extents; size 0 is an infinite plane, which bounds nothing)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    boxes = [walls.bounds()]
+    for geom in np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE):
+        half = model.geom_size[geom, :2]
+        if (half > 0).all():
+            centre = data.geom_xpos[geom, :2]
+            boxes.append((centre - half, centre + half))
+    return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+
+def _placement_problems(
+    loaded: LoadedTask, model: mujoco.MjModel, walls: Walls
+) -> list[Diagnostic]:
+    """The placement region must lie inside the arena (the box holding the walls and the
+    finite floor planes), where navigation and the scene's walls are; a scene without walls
+    has no bounds to check."""
     if walls.count == 0:
         return []
-    low, high = walls.bounds()
+    low, high = _arena_bounds(model, walls)
     placement, found = loaded.config.placement, []
     for axis, (given, lowest, highest) in enumerate(
         ((placement.x, low[0], high[0]), (placement.y, low[1], high[1]))
@@ -211,7 +228,7 @@ def _placement_problems(loaded: LoadedTask, walls: Walls) -> list[Diagnostic]:
                     loaded.pos(("placement", name)),
                     f"placement.{name}: [{given[0]:g}, {given[1]:g}] reaches outside the arena "
                     f"of {loaded.config.scene} ({name} from {lowest:g} to {highest:g})",
-                    "keep the region inside the walls",
+                    "keep the region inside the walls and the floor",
                     code="placement-arena",
                 )
             )
@@ -241,7 +258,7 @@ def build_scene(loaded: LoadedTask) -> Scene:
         raise DiagnosticError(problems)
     walls = _wall_geoms(model)
     boxes = _walls(model, walls)
-    outside = _placement_problems(loaded, boxes)
+    outside = _placement_problems(loaded, model, boxes)
     if outside:
         raise DiagnosticError(outside)
     return Scene(

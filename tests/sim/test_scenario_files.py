@@ -173,7 +173,8 @@ def test_a_placement_region_outside_the_arena_is_refused(tmp_path: Path) -> None
         World(folder, n_envs=1)
     assert _diagnostics(raised) == [
         f"{folder / 'task.yaml'}:11:6: error: placement.x: [-7.5, 30] reaches outside the "
-        "arena of scene.xml (x from -8.25 to 8.25) (keep the region inside the walls)"
+        "arena of scene.xml (x from -8.5 to 8.5) (keep the region inside the walls and the "
+        "floor)"
     ]
 
 
@@ -285,3 +286,19 @@ def test_the_files_a_scene_includes_are_checked_too(tmp_path: Path) -> None:
         f"{folder / 'parts.xml'}:2:21: error: option timestep must be a finite number of "
         "seconds above 0, got 'inf' (e.g. <option timestep=\"0.02\"/>)",
     ]
+
+
+def test_an_open_floor_with_one_obstacle_bounds_the_arena_by_the_floor(tmp_path: Path) -> None:
+    folder = _copy(tmp_path / "open")
+    scene = folder / "scene.xml"
+    kept = [
+        line
+        for line in scene.read_text().splitlines()
+        if 'class="wall" pos=' not in line or "wall_north" in line
+    ]
+    text = "\n".join(kept).replace(
+        'pos="0 8.125 0.5" size="8.25 0.125 0.5"', 'pos="0 0 0.5" size="1 0.125 0.5"'
+    )
+    scene.write_text(text + "\n", encoding="utf-8")
+    world = World(folder, n_envs=2)
+    assert world.scene.walls.count == 1
