@@ -66,9 +66,11 @@ def find_task_file(scenario: str | Path, base: str | Path | None = None) -> Path
     given = Path(scenario)
     if base is not None and not given.is_absolute():
         given = Path(base) / given
-    if given.is_file():
+    # anything but a folder is the task file itself, and a folder's task.yaml whatever it is:
+    # reading it says what is wrong with it (a device, a folder) at its own name
+    if given.exists() and not given.is_dir():
         return given
-    if (given / "task.yaml").is_file():
+    if (given / "task.yaml").exists():
         return given / "task.yaml"
     return None
 

@@ -7,6 +7,7 @@ each at its place in the user's file.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -125,6 +126,19 @@ def _placement_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
         for name, spec in config.objects.items()
         if spec.placement == "random"
     ]
+    placement = config.placement
+    diagonal = math.dist((placement.x[0], placement.y[0]), (placement.x[1], placement.y[1]))
+    if len(footprints) > 1 and placement.min_agent_distance >= diagonal:
+        found.append(
+            Diagnostic(
+                loaded.pos(("placement", "min_agent_distance")),
+                f"placement.min_agent_distance: {placement.min_agent_distance:g} m is as far as "
+                f"the region reaches ({diagonal:.3g} m corner to corner): no object can be "
+                "placed that far from the agent",
+                "lower min_agent_distance or widen the placement region",
+                code="placement-room",
+            )
+        )
     widest_name, widest = max(footprints, key=lambda item: item[1])
     for axis in ("x", "y"):
         low, high = getattr(config.placement, axis)

@@ -302,3 +302,26 @@ def test_an_open_floor_with_one_obstacle_bounds_the_arena_by_the_floor(tmp_path:
     scene.write_text(text + "\n", encoding="utf-8")
     world = World(folder, n_envs=2)
     assert world.scene.walls.count == 1
+
+
+def test_a_task_file_that_is_not_a_regular_file_is_named(tmp_path: Path) -> None:
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    os.symlink("/dev/zero", folder / "task.yaml")
+    tree = tmp_path / "t.yaml"
+    tree.write_text(MOVE_TO_VICTIM.format(scenario="./mine"), encoding="utf-8")
+    assert [str(d) for d in scenario_checks(load_document(str(tree)))] == [
+        f"{folder / 'task.yaml'}:1:1: error: not a regular file (give a .yaml file)"
+    ]
+
+
+def test_an_agent_distance_beyond_the_region_is_refused(tmp_path: Path) -> None:
+    task = _copy(tmp_path / "mine") / "task.yaml"
+    _edit(task, "min_agent_distance: 2.0", "min_agent_distance: 30")
+    with pytest.raises(DiagnosticError) as raised:
+        load_task(task)
+    assert _diagnostics(raised) == [
+        f"{task}:14:23: error: placement.min_agent_distance: 30 m is as far as the region "
+        "reaches (21.2 m corner to corner): no object can be placed that far from the agent "
+        "(lower min_agent_distance or widen the placement region)"
+    ]
