@@ -8,8 +8,9 @@ Adding a command: write a module among ``COMMAND_MODULES`` with a function
 ``register(app: typer.Typer) -> None`` that adds its commands (``@app.command()``) and
 imports torch, mujoco and the like inside the command functions, not at module level.
 
-Exit codes: 0 success, 2 invalid input (diagnostics printed) or usage error, 1 an
-unexpected error (one line; ``--debug`` shows the traceback).
+Exit codes, the same for every command (``mdrlbt.exit_codes``): 0 success, 1 an internal
+error (one line; ``--debug`` shows the traceback), 2 invalid input (diagnostics printed) or
+usage error, 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from mdrlbt import exit_codes
 from mdrlbt.cli_files import check_output, same_file, write_output
 
 if TYPE_CHECKING:
@@ -38,8 +40,7 @@ COMMAND_MODULES = (
     "mdrlbt.commands.plot",
     "mdrlbt.commands.experiment",
 )
-EXIT_INVALID = 2
-EXIT_FAILED = 1
+EXIT_INVALID = exit_codes.INVALID  # the commands of this module say it this way
 
 SCENARIO_HELP = (
     "A tree's 'scenario:' is a built-in scenario's name (fire_rescue_1, fire_rescue_2, "
@@ -53,7 +54,9 @@ SCENARIO_HELP = (
 app = typer.Typer(
     name="mdrlbt",
     help="Behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes.\n\n"
-    + SCENARIO_HELP,
+    + SCENARIO_HELP
+    + "\n\nExit codes: 0 ok, 1 internal error (--debug shows it), 2 bad input or usage, "
+    "130 interrupted.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -319,14 +322,17 @@ def main(argv: list[str] | None = None) -> None:
         app(args=args, prog_name="mdrlbt")  # exits itself: 0, 2 for usage, a command's code
     except DiagnosticError as error:
         _print_diagnostics(error.diagnostics, err=True)
-        sys.exit(EXIT_INVALID)
+        sys.exit(exit_codes.INVALID)
+    except KeyboardInterrupt:  # Ctrl-C outside a command's own handling
+        typer.echo("mdrlbt: interrupted", err=True)
+        sys.exit(exit_codes.INTERRUPTED)
     except Exception as error:  # any failure: one line for users, the traceback with --debug
         if debug:
             raise
         first_line = str(error).splitlines()[0] if str(error) else ""
         typer.echo(f"mdrlbt: error: {type(error).__name__}: {first_line}", err=True)
         typer.echo("(run with --debug to see the traceback)", err=True)
-        sys.exit(EXIT_FAILED)
+        sys.exit(exit_codes.FAILED)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ from pathlib import Path
 
 import typer
 
-EXIT_INVALID = 2  # as mdrlbt.cli's; the exit-code module will be their one home
+from mdrlbt import exit_codes
+from mdrlbt.output_paths import OutputPathError, check_output_file
 
 
 def same_file(a: Path, b: str | Path) -> bool:
@@ -26,13 +27,10 @@ def same_file(a: Path, b: str | Path) -> bool:
 
 def check_output(path: Path, option: str) -> None:
     """A usage error, before any work, for an output path that cannot be written."""
-    if path.is_dir():
-        raise typer.BadParameter(f"{path} is a directory; give a file name", param_hint=option)
-    folder = path.parent
-    if not folder.is_dir():
-        raise typer.BadParameter(f"folder {folder} does not exist", param_hint=option)
-    if not os.access(path if path.exists() else folder, os.W_OK):
-        raise typer.BadParameter(f"{path} cannot be written (permission)", param_hint=option)
+    try:
+        check_output_file(path, option)
+    except OutputPathError as error:
+        raise typer.BadParameter(error.reason, param_hint=option) from None
 
 
 def write_output(path: Path, text: str) -> None:
@@ -55,4 +53,4 @@ def write_output(path: Path, text: str) -> None:
             raise
     except OSError as error:
         typer.echo(f"mdrlbt: error: cannot write {path}: {error.strerror or error}", err=True)
-        raise typer.Exit(EXIT_INVALID) from None
+        raise typer.Exit(exit_codes.INVALID) from None

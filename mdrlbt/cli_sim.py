@@ -2,7 +2,9 @@
 
 Module level imports only typer; the simulator, numpy and matplotlib load when a command
 runs. Bad input (a missing or invalid tree, an unknown scenario or object name) prints
-file:line:col diagnostics on stderr and exits with code 2.
+file:line:col diagnostics on stderr, a run, checkpoint or output path that cannot be used
+one line, and both exit with code 2 (``mdrlbt.exit_codes``). Output paths are checked
+before the episodes run.
 """
 
 from __future__ import annotations
@@ -13,13 +15,61 @@ from typing import Annotated, Any, NoReturn
 
 import typer
 
-EXIT_INVALID = 2
+from mdrlbt import exit_codes
+from mdrlbt.cli_limits import SEED_MAX
+
+TREE_OR_RUN_HELP = (
+    "A tree file, a training run directory, or one of a run's checkpoint files "
+    "(RUN/checkpoints/step_*.pt)."
+)
+CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
 
 
 def _invalid(diagnostics: list) -> NoReturn:
     for diagnostic in diagnostics:
         typer.echo(str(diagnostic), err=True)
-    raise typer.Exit(EXIT_INVALID)
+    raise typer.Exit(exit_codes.INVALID)
+
+
+def _refuse(command: str, message: str) -> NoReturn:
+    typer.echo(f"mdrlbt {command}: {message}", err=True)
+    raise typer.Exit(exit_codes.INVALID)
+
+
+def _target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path | None]:
+    """TREE_OR_RUN and ``--checkpoint`` as (tree file or run directory, checkpoint file)."""
+    from mdrlbt.training.run_dir import CONFIG_FILE, RunDirError, choose_checkpoint
+
+    if tree.suffix == ".pt" and tree.is_file():
+        run = tree.parent.parent
+        if checkpoint is not None:
+            _refuse(command, f"{tree} is a checkpoint already; leave out --checkpoint")
+        if tree.parent.name != "checkpoints" or not (run / CONFIG_FILE).is_file():
+            _refuse(
+                command,
+                f"{tree} is a checkpoint outside its run directory; give the run it belongs "
+                f"to: mdrlbt {command} RUN --checkpoint {tree}",
+            )
+        return str(run), tree
+    if checkpoint is None:
+        return str(tree), None
+    if not tree.is_dir():
+        _refuse(command, f"--checkpoint needs a run directory, and {tree} is not one")
+    try:
+        return str(tree), choose_checkpoint(tree, checkpoint)
+    except RunDirError as error:
+        _refuse(command, str(error))
+
+
+def _check_output(command: str, path: Path | None, option: str) -> None:
+    from mdrlbt.output_paths import OutputPathError, check_output_file
+
+    if path is None:
+        return
+    try:
+        check_output_file(path, option)
+    except OutputPathError as error:
+        _refuse(command, str(error))
 
 
 def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], None]:
@@ -37,11 +87,11 @@ def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], Non
 
 
 def eval_command(
-    tree: Annotated[
-        Path, typer.Argument(help="A tree file, or a training run directory.", metavar="TREE")
-    ],
+    tree: Annotated[Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN")],
     episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
-    seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+    seed: Annotated[
+        int, typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw.")
+    ] = 0,
     envs: Annotated[int, typer.Option("--envs", min=1, help="Copies stepped together.")] = 256,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON.")] = False,
     plot: Annotated[
@@ -53,6 +103,9 @@ def eval_command(
             "--stochastic", help="Sample the trained policies' actions (default: greedy)."
         ),
     ] = False,
+    checkpoint: Annotated[
+        str | None, typer.Option("--checkpoint", metavar="STEP|FILE", help=CHECKPOINT_HELP)
+    ] = None,
 ) -> None:
     """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
     and time and the completion rate."""
@@ -62,12 +115,18 @@ def eval_command(
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.evaluate import EvalSummary, copies_for, prepare
     from mdrlbt.report import plot_distributions, summary_json, summary_table
+    from mdrlbt.rl.errors import CheckpointError
+    from mdrlbt.training.run_dir import RunDirError
 
+    _check_output("eval", plot, "--plot")
+    path, chosen = _target("eval", tree, checkpoint)
     copies = copies_for(episodes, envs)
     try:
-        run = prepare(str(tree), copies, seed, deterministic=not stochastic)
+        run = prepare(path, copies, seed, deterministic=not stochastic, checkpoint=chosen)
     except DiagnosticError as error:
         _invalid(error.diagnostics)
+    except (CheckpointError, RunDirError) as error:
+        _refuse("eval", str(error))
     progress = Progress(
         "[progress.description]{task.description}",
         BarColumn(),
@@ -79,7 +138,7 @@ def eval_command(
     with progress:
         task = progress.add_task("episodes", total=episodes)
         log = run.loop.run(episodes, _every_permille(episodes, progress, task))
-    summary = EvalSummary.of(log, str(tree), run.scenario, copies, seed, stochastic)
+    summary = EvalSummary.of(log, path, run.scenario, copies, seed, stochastic)
     if as_json:
         typer.echo(summary_json(summary))
     else:
@@ -89,18 +148,30 @@ def eval_command(
 
 
 def render_command(
-    tree: Annotated[Path, typer.Argument(help="A tree file.", metavar="TREE")],
+    tree: Annotated[Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN")],
     out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("episode.gif"),
-    seed: Annotated[int, typer.Option("--seed", help="Seed of the episode's placement.")] = 0,
+    seed: Annotated[
+        int,
+        typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of the episode's placement."),
+    ] = 0,
+    checkpoint: Annotated[
+        str | None, typer.Option("--checkpoint", metavar="STEP|FILE", help=CHECKPOINT_HELP)
+    ] = None,
 ) -> None:
-    """Draw one episode from above as an animated GIF."""
+    """Draw one episode of a tree or a trained run from above as an animated GIF."""
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.render import render_episode
+    from mdrlbt.rl.errors import CheckpointError
+    from mdrlbt.training.run_dir import RunDirError
 
+    _check_output("render", out, "--out")
+    path, chosen = _target("render", tree, checkpoint)
     try:
-        trace, renderer = render_episode(str(tree), out, seed)
+        trace, renderer = render_episode(path, out, seed, chosen)
     except DiagnosticError as error:
         _invalid(error.diagnostics)
+    except (CheckpointError, RunDirError) as error:
+        _refuse("render", str(error))
     typer.echo(
         f"{out}: {len(trace.times)} frames, {trace.times[-1]:.1f} s, score {trace.score:.1f} "
         f"({renderer})"

@@ -298,12 +298,14 @@ class PreparedRun:
     scenario: str
 
 
-def prepare(path: str, envs: int, seed: int, deterministic: bool = True) -> PreparedRun:
+def prepare(
+    path: str, envs: int, seed: int, deterministic: bool = True, checkpoint: Path | None = None
+) -> PreparedRun:
     """Load ``path`` (a tree file, or a training run directory through the trainer's
-    ``load_trained``; its policies act greedily unless ``deterministic`` is false) and build
-    its world of ``envs`` copies."""
+    ``load_trained`` at its latest checkpoint or ``checkpoint``; its policies act greedily
+    unless ``deterministic`` is false) and build its world of ``envs`` copies."""
     if Path(path).is_dir():
-        return _prepare_run_directory(path, envs, seed, deterministic)
+        return _prepare_run_directory(path, envs, seed, deterministic, checkpoint)
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
     from mdrlbt.sim.tree_checks import scenario_task_file
@@ -329,7 +331,9 @@ def prepare(path: str, envs: int, seed: int, deterministic: bool = True) -> Prep
     return PreparedRun(world, trees, loop, world.config.scenario)
 
 
-def _prepare_run_directory(path: str, envs: int, seed: int, deterministic: bool) -> PreparedRun:
+def _prepare_run_directory(
+    path: str, envs: int, seed: int, deterministic: bool, checkpoint: Path | None
+) -> PreparedRun:
     """A trained run: ``mdrlbt.train.load_trained(path, envs, seed)`` is expected to return a
     ``PreparedRun`` whose loop ticks with the learning ``ControlLoop`` (brains frozen)."""
     try:
@@ -346,7 +350,7 @@ def _prepare_run_directory(path: str, envs: int, seed: int, deterministic: bool)
                 )
             ]
         ) from None
-    prepared: PreparedRun = load_trained(path, envs, seed, deterministic)
+    prepared: PreparedRun = load_trained(path, envs, seed, deterministic, checkpoint)
     return prepared
 
 

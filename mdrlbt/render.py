@@ -30,11 +30,14 @@ class EpisodeTrace:
     score: float
 
 
-def record_episode(path: str, seed: int) -> tuple[EpisodeTrace, Any]:
-    """Run one episode of the tree at ``path`` in a one-copy world; the trace and world."""
+def record_episode(
+    path: str, seed: int, checkpoint: Path | None = None
+) -> tuple[EpisodeTrace, Any]:
+    """Run one episode of the tree (or trained run, at its latest checkpoint or
+    ``checkpoint``) at ``path`` in a one-copy world; the trace and world."""
     from mdrlbt.evaluate import prepare
 
-    run = prepare(path, 1, seed)
+    run = prepare(path, 1, seed, checkpoint=checkpoint)
     world = run.world
     state = world.state
     rows: list[tuple[np.ndarray, float, np.ndarray, np.ndarray, float]] = []
@@ -174,10 +177,12 @@ def write_mujoco_gif(trace: EpisodeTrace, world: Any, renderer: Any, out: Path) 
     frames[0].save(out, save_all=True, append_images=frames[1:], duration=duration, loop=0)
 
 
-def render_episode(path: str, out: Path, seed: int = 0) -> tuple[EpisodeTrace, str]:
+def render_episode(
+    path: str, out: Path, seed: int = 0, checkpoint: Path | None = None
+) -> tuple[EpisodeTrace, str]:
     """Record one episode and write it to ``out``; returns the trace and the renderer used
     (``"mujoco"`` or ``"matplotlib"``)."""
-    trace, world = record_episode(path, seed)
+    trace, world = record_episode(path, seed, checkpoint)
     renderer = _mujoco_renderer(world)
     if renderer is not None:
         write_mujoco_gif(trace, world, renderer, out)

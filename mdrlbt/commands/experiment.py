@@ -14,9 +14,7 @@ from typing import Annotated
 
 import typer
 
-EXIT_INVALID = 2
-EXIT_FAILED = 1
-EXIT_INTERRUPTED = 130
+from mdrlbt import exit_codes
 
 
 def experiment_command(
@@ -53,11 +51,17 @@ def experiment_command(
     from mdrlbt.experiment.publish import publish
     from mdrlbt.experiment.runner import ExperimentInterrupted, run_experiment
     from mdrlbt.experiment.table_loader import load_table
+    from mdrlbt.output_paths import OutputPathError, check_output_dir
 
     console = Console()
     if not console.is_terminal:
         console.width = 160  # a log or a pipe: keep the table's rows on one line each
     errors = Console(stderr=True)
+    try:
+        check_output_dir(out, "--out")
+    except OutputPathError as error:
+        typer.echo(f"mdrlbt experiment: {error}", err=True)
+        raise typer.Exit(exit_codes.INVALID) from None
     try:
         loaded = load_table(table)
         options = RunOptions(out, budget_scale, episodes, tuple(only or ()))
@@ -67,10 +71,10 @@ def experiment_command(
     except DiagnosticError as error:
         for diagnostic in error.diagnostics:
             typer.echo(str(diagnostic), err=True)
-        raise typer.Exit(EXIT_INVALID) from None
+        raise typer.Exit(exit_codes.INVALID) from None
     except (ExperimentInterrupted, KeyboardInterrupt) as error:
         typer.echo(str(error) or "interrupted; run the same command again to resume", err=True)
-        raise typer.Exit(EXIT_INTERRUPTED) from None
+        raise typer.Exit(exit_codes.INTERRUPTED) from None
     published = publish(loaded, options)
     console.print(rich_table(loaded.table.name, published.lines))
     for line in claim_lines(published.checks):
@@ -82,7 +86,7 @@ def experiment_command(
         for outcome in failed:
             message = f"{outcome.row} seed {outcome.seed}: {outcome.status}: {outcome.message}"
             typer.echo(message, err=True)
-        raise typer.Exit(EXIT_FAILED)
+        raise typer.Exit(exit_codes.FAILED)
 
 
 def register(app: typer.Typer) -> None:

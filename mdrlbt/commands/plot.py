@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-EXIT_INVALID = 2
+from mdrlbt import exit_codes
 
 
 def plot_command(
@@ -15,13 +15,15 @@ def plot_command(
     out: Annotated[Path, typer.Option("--out", "-o", help="PNG to write.")] = Path("curves.png"),
 ) -> None:
     """Plot mean episode score and each brain's mean reward against training steps."""
+    from mdrlbt.output_paths import OutputPathError, check_output_file
     from mdrlbt.training.curves import MetricsError, plot_curves, read_curves
 
     try:
+        check_output_file(out, "--out")
         curves = [read_curves(run) for run in runs]
-    except MetricsError as error:
+    except (MetricsError, OutputPathError) as error:
         typer.echo(f"mdrlbt plot: {error}", err=True)
-        raise typer.Exit(EXIT_INVALID) from None
+        raise typer.Exit(exit_codes.INVALID) from None
     plot_curves(curves, out)
     typer.echo(f"{out}: curves of {', '.join(c.label for c in curves)}")
 

@@ -5,9 +5,9 @@ on a short budget, so a first ``mdrlbt train && mdrlbt eval runs/default`` shows
 tree within minutes. A tree's run directory defaults to ``runs/<tree file stem>`` and its
 budget to the largest ``max_steps`` of its brains (as ML-Agents trains).
 
-Exit codes: 0 trained (or stopped by Ctrl-C after writing a checkpoint), 2 a bad tree
-(file:line:col diagnostics), a run directory that cannot be used or a checkpoint that cannot
-be read (one line saying what to do), 1 training diverged.
+Exit codes (``mdrlbt.exit_codes``): 0 trained, 2 a bad tree (file:line:col diagnostics), a
+run directory that cannot be used or a checkpoint that cannot be read (one line saying what
+to do), 1 training diverged, 130 stopped by Ctrl-C after writing a checkpoint.
 """
 
 from __future__ import annotations
@@ -18,21 +18,22 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
+from mdrlbt import exit_codes
+from mdrlbt.cli_limits import SEED_MAX
+
 if TYPE_CHECKING:
     from rich.progress import Progress as RichProgress
     from rich.progress import TaskID
 
     from mdrlbt.training import Progress
 
-EXIT_INVALID = 2
-EXIT_FAILED = 1
 DEFAULT_RUN_DIR = Path("runs/default")
 QUICK_STEPS = 400_000
 """Budget of ``mdrlbt train`` without a tree: a few minutes on two cores."""
 RUNS_DIR = Path("runs")
 
 
-def _fail(message: str, code: int = EXIT_INVALID) -> NoReturn:
+def _fail(message: str, code: int = exit_codes.INVALID) -> NoReturn:
     typer.echo(f"mdrlbt train: {message}", err=True)
     raise typer.Exit(code)
 
@@ -114,65 +115,110 @@ def train_command(
     steps: Annotated[
         int | None,
         typer.Option(
-            "--steps", min=1, help="Total control steps (default: the brains' max_steps)."
+            "--steps",
+            min=1,
+            help="Total control steps (default: the brains' max_steps; on --resume the "
+            "run's own budget). Brains without max_steps follow it.",
         ),
     ] = None,
     run_dir: Annotated[
         Path | None,
         typer.Option("--run-dir", help="Where checkpoints and metrics go (default: runs/<stem>)."),
     ] = None,
-    seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+    seed: Annotated[
+        int | None,
+        typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw (default 0)."),
+    ] = None,
     envs: Annotated[
         int | None, typer.Option("--envs", min=1, help="Copies of the scenario trained together.")
     ] = None,
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue the run from its latest checkpoint.")
     ] = False,
+    checkpoint: Annotated[
+        str | None,
+        typer.Option(
+            "--checkpoint",
+            metavar="STEP|FILE",
+            help="With --resume: continue from this checkpoint of the run (later ones are "
+            "moved to checkpoints/superseded/).",
+        ),
+    ] = None,
     force: Annotated[
-        bool, typer.Option("--force", help="Delete an existing run directory first.")
+        bool,
+        typer.Option(
+            "--force", help="Replace an existing run directory (only one holding just a run)."
+        ),
     ] = False,
     init_from: Annotated[
-        Path | None,
-        typer.Option("--init-from", help="Start brains from a run directory or checkpoint."),
+        list[str] | None,
+        typer.Option(
+            "--init-from",
+            metavar="RUN[:SOURCE=BRAIN]",
+            help="Start the brains RUN has (by name) from RUN's; RUN:SOURCE=BRAIN starts "
+            "BRAIN from RUN's brain SOURCE. Repeatable.",
+        ),
     ] = None,
 ) -> None:
-    """Train the learning nodes of TREE; checkpoints and metrics.csv go to the run directory."""
+    """Train the learning nodes of TREE; checkpoints and metrics.csv go to the run directory.
+
+    Exit codes: 0 trained, 1 internal error or diverged, 2 bad input, 130 interrupted
+    (Ctrl-C: the checkpoint is written first)."""
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
     from mdrlbt.training import DEFAULT_TREE, RunDirError, train
+    from mdrlbt.training.run_dir import read_config
     from mdrlbt.training.trainer import DEFAULT_N_ENVS
 
     if resume and force:
         _fail("--resume and --force contradict each other (give one)")
-    if resume and init_from is not None:
+    if resume and init_from:
         _fail("--init-from starts a new run; a resumed run continues from its own checkpoint")
-    if resume and envs is not None:
-        _fail("--envs cannot change on --resume (the run keeps the copies it started with)")
+    if checkpoint is not None and not resume:
+        _fail(
+            "--checkpoint chooses where --resume continues (a new run starts brains from "
+            "another run with --init-from)"
+        )
     if run_dir is None:
         run_dir = DEFAULT_RUN_DIR if tree is None else RUNS_DIR / tree.stem
-    if tree is None and steps is None and not resume:
+    if resume and (envs is not None or seed is not None):
+        try:
+            config = read_config(run_dir)
+        except RunDirError as error:
+            _fail(str(error))
+        for option, given, key in (("--envs", envs, "n_envs"), ("--seed", seed, "seed")):
+            if given is not None and given != config.get(key):
+                _fail(
+                    f"{option} cannot change on --resume (the run keeps the {option} "
+                    f"{config.get(key)} it started with)"
+                )
+    quick = tree is None and steps is None and not resume
+    if quick:
         steps = QUICK_STEPS
     view = ProgressView()
     try:
         result = train(
-            DEFAULT_TREE if tree is None else tree,
+            tree if resume or tree is not None else DEFAULT_TREE,
             steps,
             run_dir,
-            seed=seed,
+            seed=0 if seed is None else seed,
             n_envs=DEFAULT_N_ENVS if envs is None else envs,
             resume=resume,
             force=force,
-            init_from=init_from,
+            init_from=init_from or None,
             progress=view,
+            checkpoint=checkpoint,
+            notice=lambda line: typer.echo(f"mdrlbt train: {line}", err=True),
+            warn_budget=not quick and not resume and steps is not None,
         )
     except DiagnosticError as error:
         for diagnostic in error.diagnostics:
             typer.echo(str(diagnostic), err=True)
-        raise typer.Exit(EXIT_INVALID) from None
+        raise typer.Exit(exit_codes.INVALID) from None
     except (RunDirError, CheckpointError) as error:
         _fail(str(error))
     except TrainingDiverged as error:
-        _fail(str(error), EXIT_FAILED)
+        _fail(str(error), exit_codes.FAILED)
     finally:
         view.close()
     score = _number(result.last_metrics.get("score_mean", math.nan), 1)
@@ -181,6 +227,9 @@ def train_command(
         f"{result.run_dir}: {result.steps} steps, {result.episodes} episodes, last score "
         f"{score}{stopped}; checkpoint {result.checkpoint}"
     )
+    if result.interrupted:
+        typer.echo(f"continue it with: mdrlbt train --resume --run-dir {result.run_dir}")
+        raise typer.Exit(exit_codes.INTERRUPTED)
     typer.echo(f"evaluate it with: mdrlbt eval {result.run_dir}")
 
 

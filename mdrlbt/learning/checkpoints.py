@@ -135,7 +135,10 @@ def save_checkpoint(path: Path, brains: dict[str, Brain], trainer: dict[str, Any
         "trainer": json.dumps(trainer),
         "torch_rng": torch.get_rng_state(),
         "brains": {
-            name: learner_state(brain.learner, _keeps_buffer(brain))
+            name: {
+                **learner_state(brain.learner, _keeps_buffer(brain)),
+                "algorithm": brain.settings.algorithm,
+            }
             for name, brain in brains.items()
         },
     }
@@ -166,7 +169,8 @@ def read_checkpoint(path: Path) -> dict[str, Any]:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except Exception:  # torch raises many kinds for a damaged file; all mean the same here
         raise CheckpointError(
-            path, "is damaged or not an mdrlbt checkpoint (resume from an earlier one)"
+            path,
+            "is damaged or not an mdrlbt checkpoint (choose an earlier one with --checkpoint STEP)",
         ) from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise CheckpointError(path, f"is not an mdrlbt checkpoint (expected format {FORMAT})")
@@ -195,24 +199,22 @@ def restore_brains(
         torch.set_rng_state(payload["torch_rng"])
 
 
-def init_brain(brain: Brain, source: Path) -> None:
-    """``init_from``: start ``brain`` from the weights and normalizer of the brain of the
-    same name (or the only brain) in a checkpoint file or a run directory's latest one;
-    counters, optimizer steps and buffers start fresh."""
-    path = latest_checkpoint(source) if source.is_dir() else source
-    if path is None:
-        raise CheckpointError(source, "holds no checkpoint (checkpoints/*.pt)")
-    saved = read_checkpoint(path)["brains"]
-    state = saved.get(brain.name)
-    if state is None and len(saved) == 1:
-        state = next(iter(saved.values()))
-    if state is None:
-        valid = ", ".join(sorted(saved))
-        raise CheckpointError(path, f"has no brain {brain.name!r} (it has: {valid})")
+def load_weights(brain: Brain, state: dict[str, Any], path: Path, source: str) -> None:
+    """``init_from``: start ``brain`` from the weights and normalizer of the saved brain
+    ``source`` (its ``state`` in the checkpoint at ``path``); counters, optimizer steps and
+    buffers start fresh."""
+    trained_with = state.get("algorithm")
+    if isinstance(trained_with, str) and trained_with != brain.settings.algorithm:
+        raise CheckpointError(
+            path,
+            f"brain {source!r} there learns with {trained_with}, brain {brain.name!r} here "
+            f"with {brain.settings.algorithm} (start it from a brain of the same algorithm)",
+        )
     weights_only = {"modules": state["modules"], "normalizer": state["normalizer"]}
     if "log_alpha" in state:
         weights_only["log_alpha"] = state["log_alpha"]
-    load_learner_state(brain.learner, weights_only, path, brain.name)
+    label = source if source == brain.name else f"{source} (for {brain.name})"
+    load_learner_state(brain.learner, weights_only, path, label)
 
 
 CHECKPOINT_DIR = "checkpoints"
@@ -222,6 +224,16 @@ def checkpoint_path(run_dir: Path, steps: int) -> Path:
     return run_dir / CHECKPOINT_DIR / f"step_{steps:012d}.pt"
 
 
+def saved_steps(run_dir: Path) -> dict[int, Path]:
+    """The run's checkpoints by step, in step order."""
+    found: dict[int, Path] = {}
+    for path in (run_dir / CHECKPOINT_DIR).glob("step_*.pt"):
+        digits = path.stem.removeprefix("step_")
+        if digits.isdigit():
+            found[int(digits)] = path
+    return dict(sorted(found.items()))
+
+
 def latest_checkpoint(run_dir: Path) -> Path | None:
-    found = sorted((run_dir / CHECKPOINT_DIR).glob("step_*.pt"))
-    return found[-1] if found else None
+    steps = saved_steps(run_dir)
+    return steps[max(steps)] if steps else None

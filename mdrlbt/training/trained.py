@@ -55,9 +55,10 @@ class TrainedRun:
                 session.trees[copy].halt()
             ledger[copies] = 0.0
 
-        world = runner.world
-        loop = EvalLoop(world, runner.loop.tick, restart, runner.action_out, runner.answerers)
-        return PreparedRun(world, session.trees, loop, str(self.config["scenario"]))
+        sim = runner.world
+        loop = EvalLoop(sim, runner.loop.tick, restart, runner.action_out, runner.answerers)
+        # the simulated World itself, as for tree files: render draws its agent and scene
+        return PreparedRun(sim.world, session.trees, loop, str(self.config["scenario"]))
 
 
 def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
@@ -70,7 +71,14 @@ def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> Train
     return TrainedRun(run_dir, config, run_dir / config["tree_file"], path)
 
 
-def load_trained(run_dir: str | Path, envs: int, seed: int, deterministic: bool = True) -> Any:
+def load_trained(
+    run_dir: str | Path,
+    envs: int,
+    seed: int,
+    deterministic: bool = True,
+    checkpoint: str | Path | None = None,
+) -> Any:
     """What ``mdrlbt.evaluate`` calls for a run directory: its ``PreparedRun`` of ``envs``
-    copies, greedy by default (``deterministic=False`` samples from the policies)."""
-    return load_run(run_dir).prepared_run(envs, seed, deterministic)
+    copies at its latest checkpoint (or ``checkpoint``), greedy by default
+    (``deterministic=False`` samples from the policies)."""
+    return load_run(run_dir, checkpoint).prepared_run(envs, seed, deterministic)

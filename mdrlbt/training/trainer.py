@@ -18,7 +18,7 @@ writes a checkpoint.
 from __future__ import annotations
 
 import signal
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,7 +28,6 @@ import numpy as np
 from mdrlbt.learning.brain import Brain
 from mdrlbt.learning.checkpoints import (
     checkpoint_path,
-    init_brain,
     read_checkpoint,
     restore_brains,
     save_checkpoint,
@@ -36,10 +35,22 @@ from mdrlbt.learning.checkpoints import (
 )
 from mdrlbt.learning.session import Session
 from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.training.budget import budget_warnings, follow_budget, run_budget
 from mdrlbt.training.hints import BrainColumns, HintWatch
+from mdrlbt.training.init_from import initialise, parse_init_from
 from mdrlbt.training.metrics import EpisodeTally, MetricsLog, diagnostics_of, headline_of
-from mdrlbt.training.run_dir import RunDirError, prepare_run_dir, read_config, write_config
+from mdrlbt.training.run_dir import (
+    RunDirError,
+    check_new_run_dir,
+    clear_run_dir,
+    make_run_dir,
+    read_config,
+    resume_checkpoint,
+    supersede_later_checkpoints,
+    write_config,
+)
 from mdrlbt.training.setup import Prepared, prepare, run_task_file, start_session
+from mdrlbt.training.truncate import truncate_metrics
 
 DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml"
 DEFAULT_N_ENVS = 32
@@ -119,38 +130,59 @@ def train(
     n_envs: int = DEFAULT_N_ENVS,
     resume: bool = False,
     force: bool = False,
-    init_from: str | Path | None = None,
+    init_from: str | Path | Sequence[str | Path] | None = None,
     progress: Callable[[Progress], None] | None = None,
     checkpoint_every: int | None = None,
     log_every: int = DEFAULT_LOG_EVERY,
+    checkpoint: str | None = None,
+    notice: Callable[[str], None] | None = None,
+    warn_budget: bool | None = None,
 ) -> RunResult:
     """Train until ``steps`` total control steps (a resumed run counts its earlier steps);
-    ``None``: the largest ``max_steps`` of the tree's brains, as ML-Agents trains.
+    ``None``: the run's own budget when resuming, else the largest ``max_steps`` a brain
+    sets, as ML-Agents trains. Brains whose tree leaves ``max_steps`` unset follow the budget.
 
     ``checkpoint_every`` defaults to ``DEFAULT_CHECKPOINT_EVERY`` or, with many copies, to
     enough steps for every copy to run ``SYNC_EPISODES`` episodes in between (a checkpoint
     ends every running episode).
 
-    Resuming takes the tree copy, seed and ``n_envs`` from the run directory. Raises
-    ``DiagnosticError`` for a bad tree, ``RunDirError`` for a run directory that cannot be
-    used, ``CheckpointError`` for a checkpoint that cannot be read.
+    Resuming takes the tree copy, seed and ``n_envs`` from the run directory and continues
+    from its latest checkpoint (or ``checkpoint``: a step or a file among the run's). Lines
+    for the user (where brains start from, budget warnings, superseded checkpoints) go to
+    ``notice``; budget warnings only when ``warn_budget`` (default: ``steps`` was given).
+    Raises ``DiagnosticError`` for a bad tree, ``RunDirError`` for a run directory that
+    cannot be used, ``CheckpointError`` for a checkpoint that cannot be read.
     """
     run_dir = Path(run_dir)
+    say = notice if notice is not None else (lambda line: None)
+    sources = [parse_init_from(s) for s in _as_list(init_from)]
+    resume_from: Path | None = None
     task_file = None
     if resume:
         config = read_config(run_dir)
         task_file = run_task_file(config)
-        tree_path, seed, n_envs = run_dir / config["tree_file"], config["seed"], config["n_envs"]
+        own_tree = run_dir / config["tree_file"]
+        if tree_path is not None:
+            _same_tree(Path(tree_path), own_tree)
+        tree_path, seed, n_envs = own_tree, config["seed"], config["n_envs"]
         checkpoint_every, log_every = config["checkpoint_every"], config["log_every"]
+        resume_from = resume_checkpoint(run_dir, checkpoint)
+        if steps is None:
+            steps = config.get("steps")
     tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
+    replace_old = False if resume else check_new_run_dir(run_dir, force, tree_path)
     prepared = prepare(tree_path, n_envs, seed, task_file)
-    if steps is None:
-        steps = max((spec.settings.max_steps for spec in prepared.specs), default=0)
+    if warn_budget is None:
+        warn_budget = steps is not None and not resume
+    steps = run_budget(prepared.specs, steps)
+    if warn_budget:
+        for line in budget_warnings(prepared.specs, steps):
+            say(line)
+    prepared.specs = follow_budget(prepared.specs, steps)
     if checkpoint_every is None:
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
         checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
-    resume_from = prepare_run_dir(run_dir, resume, force)
     session = start_session(prepared, seed)
     runner = session.runner
     episodes = 0
@@ -161,11 +193,17 @@ def train(
                 f"{run_dir} has already trained {runner.total_steps} steps; pass --steps "
                 f"above {runner.total_steps} to train it further"
             )
+        for moved in supersede_later_checkpoints(run_dir, runner.total_steps):
+            say(f"resume: later checkpoint moved to {moved}")
+        truncate_metrics(run_dir, runner.total_steps)
     else:
-        _init_brains(session, tree_path, init_from)
-        write_config(
-            run_dir, tree_path, _config(prepared, seed, n_envs, checkpoint_every, log_every)
-        )
+        for line in initialise(session.brains, tree_path, sources):  # reads before clearing
+            say(line)
+        if replace_old:
+            clear_run_dir(run_dir)
+        make_run_dir(run_dir)
+        config = _config(prepared, seed, n_envs, checkpoint_every, log_every)
+        write_config(run_dir, tree_path, {**config, "steps": steps})
     metrics = MetricsLog(
         run_dir, list(session.brains.values()), resume_from is not None, runner.total_steps
     )
@@ -285,29 +323,24 @@ def _resume(session: Session, prepared: Prepared, path: Path) -> int:
     return int(state.get("episodes", 0))
 
 
-def _init_brains(session: Session, tree_path: Path, init_from: str | Path | None) -> None:
-    """Per-brain ``init_from`` (relative to the tree file), else the run-wide ``init_from``
-    for the brains its checkpoint has."""
-    shared = None if init_from is None else Path(init_from)
-    shared_used = False
-    for brain in session.brains.values():
-        own = brain.settings.init_from
-        if own is not None:
-            source = Path(own)
-            if not source.is_absolute() and not source.exists():
-                source = tree_path.parent / source
-            init_brain(brain, source)
-        elif shared is not None:
-            try:
-                init_brain(brain, shared)
-                shared_used = True
-            except CheckpointError as error:
-                if "has no brain" not in error.problem:
-                    raise
-    if (
-        shared is not None
-        and not shared_used
-        and not any(b.settings.init_from for b in session.brains.values())
-    ):
-        names = ", ".join(session.brains)
-        raise CheckpointError(shared, f"has none of this tree's brains ({names})")
+def _same_tree(given: Path, own: Path) -> None:
+    """A TREE given to ``--resume`` must be the tree the run trains (its copy in the run)."""
+    try:
+        same = given.read_bytes() == own.read_bytes()
+    except OSError as error:
+        raise RunDirError(
+            f"cannot compare {given} with the run's copy {own}: {error.strerror}"
+        ) from None
+    if not same:
+        raise RunDirError(
+            f"{given} differs from the run's copy {own}: a resumed run trains the tree it "
+            "started with (leave out TREE to resume, or start a new run for the changed tree)"
+        )
+
+
+def _as_list(init_from: str | Path | Sequence[str | Path] | None) -> list[str | Path]:
+    if init_from is None:
+        return []
+    if isinstance(init_from, (str, Path)):
+        return [init_from]
+    return list(init_from)

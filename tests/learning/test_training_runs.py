@@ -78,6 +78,9 @@ def test_resume_continues_counters_and_reproduces_the_next_update(
     if planner == "sac":
         start = TREE.index("  planner:")
         text = TREE[:start] + SAC_PLANNER + TREE[TREE.index("root:") :]
+    # the schedules end at the same step in both runs (unset, they follow each budget)
+    text = text.replace("num_layers: 1}\n", "num_layers: 1}\n    max_steps: 800\n")
+    text = text.replace("normalize: true}\n", "normalize: true}\n    max_steps: 800\n")
     tree = tmp_path / "tiny.yaml"
     tree.write_text(text)
     whole = train(tree, 800, tmp_path / "whole", **RUN)
@@ -106,7 +109,7 @@ def test_corrupt_checkpoint_is_a_clear_error(tree: Path, tmp_path: Path) -> None
     checkpoint.write_bytes(b"not a checkpoint")
     message = (
         f"checkpoint {checkpoint}: is damaged or not an mdrlbt checkpoint "
-        "(resume from an earlier one)"
+        "(choose an earlier one with --checkpoint STEP)"
     )
     with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
         train(None, 80, tmp_path / "run", resume=True)

@@ -2,90 +2,20 @@
 
 from __future__ import annotations
 
-import csv
-import re
 from pathlib import Path
 
 import pytest
-import torch
 import typer
-from typer.testing import CliRunner
+from train_helpers import TREE, metric_steps, run_cli, summary_of
 
-from mdrlbt.cli_sim import register as register_eval
-from mdrlbt.commands.plot import register as register_plot
-from mdrlbt.commands.train import register as register_train
 from mdrlbt.training import Progress, train
-
-TREE = """\
-mdrlbt: 1
-name: tiny
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 128, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}
-    max_steps: 300
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim}
-      - Learn: {brain: navigator, goal: reach, target: fire}
-"""
-SUMMARY = re.compile(
-    r"(?P<run>\S+): (?P<steps>\d+) steps, (?P<episodes>\d+) episodes, last score "
-    r"(?P<score>-?\d+\.\d|—); checkpoint (?P<checkpoint>\S+)"
-)
-
-
-@pytest.fixture(autouse=True)
-def one_torch_thread():  # noqa: ANN201
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
-
-
-@pytest.fixture(scope="module")
-def app() -> typer.Typer:
-    app = typer.Typer(pretty_exceptions_enable=False)
-    app.callback()(lambda: None)
-    for register in (register_train, register_plot, register_eval):
-        register(app)
-    return app
-
-
-@pytest.fixture
-def tree(tmp_path: Path) -> Path:
-    path = tmp_path / "tiny.yaml"
-    path.write_text(TREE)
-    return path
-
-
-def run_cli(app: typer.Typer, *args: str | Path) -> tuple[int, str, str]:
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    return result.exit_code, result.stdout, result.stderr
-
-
-def summary_of(stdout: str) -> re.Match[str]:
-    first, second = stdout.splitlines()
-    found = SUMMARY.fullmatch(first)
-    assert found is not None, first
-    assert second == f"evaluate it with: mdrlbt eval {found['run']}"
-    return found
-
-
-def metric_steps(run: Path) -> list[int]:
-    with (run / "metrics.csv").open(newline="") as rows:
-        return [int(row["steps"]) for row in csv.DictReader(rows)]
 
 
 def test_a_tree_trains_into_runs_stem_for_its_brains_max_steps(
     app: typer.Typer, tree: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(tmp_path)
+    tree.write_text(TREE.replace("# no max_steps: the brain follows --steps", "max_steps: 300"))
     code, out, err = run_cli(app, "train", tree, "--envs", "4", "--seed", "3")
     assert (code, err.count("Traceback")) == (0, 0), err
     found = summary_of(out)
@@ -155,7 +85,7 @@ RUN_DIR_ERRORS = [
         "damaged",
         ["--resume", "--steps", "200"],
         "mdrlbt train: checkpoint {checkpoint}: is damaged or not an mdrlbt checkpoint "
-        "(resume from an earlier one)",
+        "(choose an earlier one with --checkpoint STEP)",
     ),
     (
         "no config",
@@ -200,13 +130,12 @@ def test_resume_without_a_checkpoint_says_to_start_it_fresh(
 def test_force_replaces_an_existing_run(app: typer.Typer, tree: Path, tmp_path: Path) -> None:
     run = tmp_path / "run"
     write_run(app, tree, run)
-    (run / "notes.txt").write_text("old")
     code, out, err = run_cli(
         app, "train", tree, "--steps", "50", "--envs", "2", "--run-dir", run, "--force"
     )
     assert code == 0, err
     assert summary_of(out)["steps"] == "50"
-    assert not (run / "notes.txt").exists()
+    assert sorted(p.name for p in (run / "checkpoints").iterdir()) == ["step_000000000050.pt"]
 
 
 CONFLICTS = [
@@ -220,8 +149,9 @@ CONFLICTS = [
         "checkpoint",
     ),
     (
-        ["--resume", "--envs", "8"],
-        "mdrlbt train: --envs cannot change on --resume (the run keeps the copies it started with)",
+        ["--checkpoint", "100"],
+        "mdrlbt train: --checkpoint chooses where --resume continues (a new run starts brains "
+        "from another run with --init-from)",
     ),
 ]
 

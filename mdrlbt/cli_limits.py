@@ -1,0 +1,5 @@
+"""Ranges of command-line values shared by several commands (typer checks them: a value
+outside is a usage error, exit 2)."""
+
+SEED_MAX = 2**32 - 1
+"""Seeds are numpy's: 0 to 2**32 - 1 (each brain's learner seeds torch from it)."""

@@ -1,0 +1,63 @@
+"""What the tests of the training commands share: a tiny tree, the app, running it."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import typer
+from typer.testing import CliRunner
+
+from mdrlbt.cli_sim import register as register_eval
+from mdrlbt.commands.plot import register as register_plot
+from mdrlbt.commands.train import register as register_train
+
+TREE = """\
+mdrlbt: 1
+name: tiny
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {batch_size: 32, buffer_size: 128, num_epoch: 1}
+    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}
+    # no max_steps: the brain follows --steps
+root:
+  Sequence:
+    children:
+      - Learn: {brain: navigator, goal: reach, target: victim}
+      - Learn: {brain: navigator, goal: reach, target: fire}
+"""
+SUMMARY = re.compile(
+    r"(?P<run>\S+): (?P<steps>\d+) steps, (?P<episodes>\d+) episodes, last score "
+    r"(?P<score>-?\d+\.\d|—); checkpoint (?P<checkpoint>\S+)"
+)
+
+
+def make_app() -> typer.Typer:
+    app = typer.Typer(pretty_exceptions_enable=False)
+    app.callback()(lambda: None)
+    for register in (register_train, register_plot, register_eval):
+        register(app)
+    return app
+
+
+def run_cli(app: typer.Typer, *args: str | Path) -> tuple[int, str, str]:
+    result = CliRunner().invoke(app, [str(a) for a in args])
+    return result.exit_code, result.stdout, result.stderr
+
+
+def summary_of(stdout: str) -> re.Match[str]:
+    first, second = stdout.splitlines()
+    found = SUMMARY.fullmatch(first)
+    assert found is not None, first
+    assert second == f"evaluate it with: mdrlbt eval {found['run']}"
+    return found
+
+
+def metric_steps(run: Path) -> list[int]:
+    with (run / "metrics.csv").open(newline="") as rows:
+        return [int(row["steps"]) for row in csv.DictReader(rows)]
