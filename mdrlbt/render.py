@@ -139,10 +139,16 @@ def write_topdown_gif(trace: EpisodeTrace, world: Any, out: Path, title: str) ->
     plt.close(figure)
 
 
+_NO_GL: list[bool] = []
+"""Set once making a GL context failed: MuJoCo aborts the process on a second try."""
+
+
 def _mujoco_renderer(world: Any) -> Any | None:
     """An offscreen renderer, or None where no OpenGL context can be made."""
     import warnings
 
+    if _NO_GL:
+        return None
     try:
         import mujoco
 
@@ -150,6 +156,7 @@ def _mujoco_renderer(world: Any) -> Any | None:
             warnings.simplefilter("ignore")
             return mujoco.Renderer(world.scene.model, height=480, width=480)
     except Exception:  # noqa: BLE001 - any GL failure means: draw with matplotlib instead
+        _NO_GL.append(True)
         return None
 
 

@@ -27,6 +27,7 @@ brains:
       num_epoch: 3
     network_settings: {hidden_units: 64, num_layers: 2}
     reward_signals: {extrinsic: {gamma: 0.99}}
+    max_steps: 500000             # its schedules count its own decisions, far fewer than steps
 root:
   LearningSequence:
     name: core_option
