@@ -6,12 +6,14 @@ import csv
 import re
 from pathlib import Path
 
+import torch
 import typer
 from typer.testing import CliRunner
 
 from mdrlbt.cli_sim import register as register_eval
 from mdrlbt.commands.plot import register as register_plot
 from mdrlbt.commands.train import register as register_train
+from mdrlbt.learning.checkpoints import read_checkpoint
 
 TREE = """\
 mdrlbt: 1
@@ -61,3 +63,20 @@ def summary_of(stdout: str) -> re.Match[str]:
 def metric_steps(run: Path) -> list[int]:
     with (run / "metrics.csv").open(newline="") as rows:
         return [int(row["steps"]) for row in csv.DictReader(rows)]
+
+
+SMALL = {"n_envs": 2, "checkpoint_every": 100, "log_every": 100}
+
+
+def weights(checkpoint: Path, brain: str) -> dict[str, torch.Tensor]:
+    modules = read_checkpoint(checkpoint)["brains"][brain]["modules"]
+    return {
+        f"{module}.{key}": value
+        for module, state in modules.items()
+        if "optimizer" not in module
+        for key, value in state.items()
+    }
+
+
+def same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
