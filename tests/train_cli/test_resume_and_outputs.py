@@ -212,25 +212,23 @@ def test_output_paths_that_cannot_be_written_exit_2_first(
     cases = [
         (
             ["eval", run, "--episodes", "100000", "--plot", missing / "p.png"],
-            f"mdrlbt eval: --plot {missing}/p.png: folder {missing} does not exist (create it "
-            "first)",
+            f"mdrlbt eval: --plot: folder {missing} does not exist",
         ),
         (
             ["render", run, "--out", tmp_path],
-            f"mdrlbt render: --out {tmp_path}: is a directory (give a file name)",
+            f"mdrlbt render: --out: {tmp_path} is a directory; give a file name",
         ),
         (
             ["plot", run, "--out", missing / "c.png"],
-            f"mdrlbt plot: --out {missing}/c.png: folder {missing} does not exist (create it "
-            "first)",
+            f"mdrlbt plot: --out: folder {missing} does not exist",
         ),
         (
             ["train", tree, "--run-dir", tree / "run", "--steps", "50"],
-            f"mdrlbt train: --run-dir {tree}/run: {tree} is a file, not a folder",
+            f"mdrlbt train: --run-dir: {tree} is a file, not a folder",
         ),
         (
             ["train", tree, "--run-dir", tree, "--steps", "50"],
-            f"mdrlbt train: --run-dir {tree}: is a file, not a folder",
+            f"mdrlbt train: --run-dir: {tree} is a file, not a folder",
         ),
     ]
     for args, message in cases:
