@@ -216,7 +216,7 @@ def test_init_from_a_run_and_frozen_keeps_the_pretrained_weights(
             "observations: [target, self]",
             "observations: [target, selff]",
             "7:5: error: brain 'navigator': unknown observation group 'selff' "
-            "(valid groups: rays, self, target, tasks, targets)",
+            "(valid groups: rays, self, target, tasks, targets, waypoint, waypoints)",
         ),
         (
             "actions: move4",

@@ -182,7 +182,7 @@ BAD_TREES = [
         "observations: [target, self]",
         "observations: [target, selfie]",
         "{tree}:7:5: error: brain 'navigator': unknown observation group 'selfie' (valid "
-        "groups: rays, self, target, tasks, targets)",
+        "groups: rays, self, target, tasks, targets, waypoint, waypoints)",
     ),
     (
         "target: fire}",
