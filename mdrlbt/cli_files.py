@@ -36,9 +36,14 @@ def check_output(path: Path, option: str) -> None:
 def write_output(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file beside it, so that a failed
     write leaves the old file whole (``convert --in-place`` writes over its input); a
-    failure is one line and exit code 2."""
-    target = path.resolve() if path.is_symlink() else path
+    device or a pipe (``-o /dev/stdout``) is written into, never replaced. A failure is one
+    line and exit code 2."""
     try:
+        if path.exists() and not path.is_file():  # /dev/stdout, a pipe: write into it
+            with open(path, "w", encoding="utf-8") as stream:
+                stream.write(text)
+            return
+        target = path.resolve() if path.is_symlink() else path  # a link keeps pointing there
         handle, temporary = tempfile.mkstemp(
             dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
         )

@@ -177,3 +177,19 @@ def test_instructions_come_back_from_yaml_as_instructions(tmp_path: Path) -> Non
     reserved = _file(tmp_path, "r.yaml", 'root:\n  # <?xml version="1.0"?>\n  AlwaysSuccess\n')
     written = runner.invoke(cli.app, ["convert", str(reserved), "--to", "xml"]).stdout
     assert '    <!-- <?xml version="1.0"?> -->' in written.splitlines()
+
+
+def test_a_pipe_given_as_output_is_written_into_not_replaced(tmp_path: Path) -> None:
+    import threading
+
+    source = _file(tmp_path, "c.xml", COMMENTED_XML)
+    pipe = tmp_path / "pipe"
+    os.mkfifo(pipe)
+    received: list[str] = []
+    reader = threading.Thread(target=lambda: received.append(pipe.read_text(encoding="utf-8")))
+    reader.start()
+    result = runner.invoke(cli.app, ["convert", str(source), "-o", str(pipe), "--to", "yaml"])
+    reader.join(timeout=30)
+    assert result.exit_code == 0
+    assert received[0].splitlines()[1] == "mdrlbt: 1"
+    assert pipe.is_fifo()
