@@ -138,6 +138,12 @@ class MetricsLog:
         tally.clear()
         return row
 
+    def write_hints(self, steps: int, hints: list[str]) -> None:
+        """Hints also go to TensorBoard (text, under ``hints``), for runs nobody watched."""
+        if hints:
+            self.writer.add_text("hints", "\n\n".join(hints), steps)
+            self.writer.flush()
+
     def close(self) -> None:
         self.writer.close()
 

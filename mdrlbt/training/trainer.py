@@ -224,6 +224,7 @@ def train(
                 next_log += log_every
                 row = metrics.write(runner.total_steps, tally)
                 hints = watch.observe(row)
+                metrics.write_hints(runner.total_steps, hints)
                 if progress is not None:
                     progress(_progress(row, steps, metrics.brains, hints))
             if runner.total_steps >= next_checkpoint:
@@ -233,6 +234,7 @@ def train(
     if runner.total_steps > logged:
         row = metrics.write(runner.total_steps, tally)
         hints = watch.observe(row)
+        metrics.write_hints(runner.total_steps, hints)
         if progress is not None:
             progress(_progress(row, steps, metrics.brains, hints))
     if last is None or last != checkpoint_path(run_dir, runner.total_steps):

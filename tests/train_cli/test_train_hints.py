@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from mdrlbt.commands.train import ProgressView
 from mdrlbt.training import Progress, train
@@ -96,6 +97,13 @@ def test_a_ppo_brain_that_cannot_learn_hears_of_its_entropy_critic_and_time_limi
     assert len(hints) == 3
     for hint, wanted in zip(hints, expected, strict=True):
         assert wanted.fullmatch(hint), hint
+    # the same lines in TensorBoard, for runs nobody watched
+    events = EventAccumulator(str(tmp_path / "run" / "tensorboard"), size_guidance={"tensors": 0})
+    events.Reload()
+    logged = {
+        e.step: e.tensor_proto.string_val[0].decode() for e in events.Tensors("hints/text_summary")
+    }
+    assert logged[2000].split("\n\n")[-3:] == hints
 
 
 def test_a_ppo_brain_with_a_huge_learning_rate_hears_of_its_approx_kl(tmp_path: Path) -> None:
