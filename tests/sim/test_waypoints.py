@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import mdrlbt.sim.waypoints as waypoints_module
-from mdrlbt.sim.navigation import segments_clear
-from mdrlbt.sim.navigator import PATH_MARGIN
+from mdrlbt.sim.geometry import Walls
+from mdrlbt.sim.navigation import build_grid, segments_clear
+from mdrlbt.sim.navigator import PATH_MARGIN, path_aim
 from mdrlbt.sim.world import World
 
 STEP = 0.2
@@ -138,3 +139,26 @@ def test_the_grid_is_built_only_when_a_waypoint_group_is_observed(
     world.observe(["waypoint"])
     world.observe(["waypoints", "waypoint"])
     assert builds == [world]
+
+
+def test_an_unreachable_goal_gets_the_straight_line_values() -> None:
+    # a pocket sealed by walls in the north-east corner of a 10 m square arena
+    table = np.array(
+        [
+            (0, 5.125, 5.25, 0.125),
+            (0, -5.125, 5.25, 0.125),
+            (5.125, 0, 0.125, 5),
+            (-5.125, 0, 0.125, 5),
+            (3.0, 3.0, 0.125, 2.0),
+            (4.0, 1.125, 1.0, 0.125),
+        ]
+    )
+    walls = Walls(table[:, :2], table[:, 2:], np.ones(len(table)), np.zeros(len(table)))
+    grid = build_grid(walls, 0.35)
+    inside, outside = np.array([[4.0, 3.0]]), np.array([[-3.0, -3.0]])
+    aim, rest, stuck = path_aim(grid, walls, inside, outside, 0.43)
+    np.testing.assert_array_equal(aim, outside)
+    assert (rest.tolist(), stuck.tolist()) == ([0.0], [True])
+    aim, rest, stuck = path_aim(grid, walls, outside, np.array([[-3.0, 3.0]]), 0.43)
+    np.testing.assert_array_equal(aim, [[-3.0, 3.0]])  # in the open: the goal itself
+    assert (rest.tolist(), stuck.tolist()) == ([0.0], [False])
