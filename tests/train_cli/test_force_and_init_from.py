@@ -173,6 +173,25 @@ def test_init_from_maps_a_brain_of_another_name_explicitly(
     assert same(trained, weights(checkpoint_path(new, 20), "helper"))
 
 
+def test_a_brains_own_init_from_names_the_brain_to_start_from(
+    app: typer.Typer, run: Path, tmp_path: Path
+) -> None:
+    tree = tmp_path / "two.yaml"
+    own = f"    init_from: {run}:navigator\nroot:"
+    tree.write_text(TWO_BRAINS.replace("root:", own))
+    new = tmp_path / "new"
+    args = ["--run-dir", new, "--steps", "20", "--envs", "2"]
+    code, _, err = run_cli(app, "train", tree, *args)
+    assert code == 0, err
+    source = checkpoint_path(run, 200)
+    assert err.splitlines()[:2] == [
+        "mdrlbt train: init: brain 'navigator' starts fresh (no init_from names it)",
+        f"mdrlbt train: init: brain 'helper' starts from {source} brain 'navigator' (its "
+        "init_from)",
+    ]
+    assert same(weights(source, "navigator"), weights(checkpoint_path(new, 20), "helper"))
+
+
 INIT_ERRORS = [
     (
         "{run}:navigator=pilot",
