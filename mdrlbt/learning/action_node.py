@@ -11,9 +11,13 @@ tick while its goal neither holds nor has become impossible it asks its brain fo
 - a halt by its parent (a reactive parent or a Timeout preempting it): truncated too.
 
 Per-step rewards (``step_penalty``, ``wall_penalty`` per new wall contact,
-``violation_penalty`` per broken rule; rewards, so costs are negative) are added by the brain
-after every physics step (``Brain.after_world_step``). ``goal``/``target`` name a scenario
-predicate and its object (``reach`` ``victim``); the world resolves them to a ``Goal``.
+``violation_penalty`` per broken rule, ``task_reward`` per task completed and ``item_reward``
+per item picked up while the node runs; rewards, so costs are negative) are added by the brain
+after every physics step (``Brain.after_world_step``). Left out, they take the scenario's
+shaped reward for the node's goal: a ``complete`` node (the flat baseline) earns the task
+file's ``task_completed`` and ``item_picked`` on the way, as a flat agent of the gym env
+does. ``goal``/``target`` name a scenario predicate and its object (``reach`` ``victim``);
+the world resolves them to a ``Goal``.
 """
 
 from __future__ import annotations
@@ -24,14 +28,22 @@ from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
 from mdrlbt.learning.node_types import REWARD_PORTS
-from mdrlbt.learning.runtime import CopyLearning, Goal, LearningNode, constant_ports
+from mdrlbt.learning.runtime import (
+    NO_REWARD_DEFAULTS,
+    CopyLearning,
+    Goal,
+    LearningNode,
+    RewardDefaults,
+    constant_ports,
+)
 from mdrlbt.rl.config import NodeRewards
 
 
 @dataclass(frozen=True, slots=True)
 class LearnSettings:
-    """A ``Learn`` node's constants, read from its ports once; a reward constant the node
-    leaves out comes from its brain's ``rewards:``, else from the node type's default."""
+    """A ``Learn`` node's constants, read from its ports once. A reward constant the node
+    leaves out comes from its brain's ``rewards:``, else from the scenario's defaults for
+    the node's goal, else from the node type's default."""
 
     brain: str
     success_reward: float
@@ -39,6 +51,8 @@ class LearnSettings:
     step_penalty: float
     wall_penalty: float
     violation_penalty: float
+    task_reward: float
+    item_reward: float
     goal: str = ""
     target: str = ""
     max_steps: int = 0
@@ -46,14 +60,27 @@ class LearnSettings:
 
     @classmethod
     def from_ports(
-        cls, node: ActionNode, brain_rewards: NodeRewards | None = None
+        cls,
+        node: ActionNode,
+        brain_rewards: NodeRewards | None = None,
+        scenario_rewards: RewardDefaults = NO_REWARD_DEFAULTS,
     ) -> LearnSettings:
         values = constant_ports(node, cls.__dataclass_fields__)
+        scenario = scenario_rewards(values.get("goal") or "")
         for name, _, default in REWARD_PORTS:
             if values.get(name) is None:
                 shared = None if brain_rewards is None else getattr(brain_rewards, name)
-                values[name] = default if shared is None else shared
+                values[name] = scenario.get(name, default) if shared is None else shared
         return cls(**values)
+
+    def step_rewards(self) -> StepRewards:
+        return StepRewards(
+            per_step=self.step_penalty,
+            wall_contact=self.wall_penalty,
+            rule_break=self.violation_penalty,
+            task_completed=self.task_reward,
+            item_picked=self.item_reward,
+        )
 
 
 class Learn(LearningNode, ActionNode):
@@ -74,13 +101,13 @@ class Learn(LearningNode, ActionNode):
                 f"{self.label}: brain {self.settings.brain!r} has no actions (it drives "
                 "learning composite nodes); give a Learn node a brain with 'actions:'"
             )
-        self.settings = settings = LearnSettings.from_ports(self, brain.settings.rewards)
-        rewards = StepRewards(
-            settings.step_penalty, settings.wall_penalty, settings.violation_penalty
+        runtime = learning.runtime
+        self.settings = settings = LearnSettings.from_ports(
+            self, brain.settings.rewards, runtime.reward_defaults
         )
-        observer = learning.runtime.observer(brain, self)
+        observer = runtime.observer(brain, self)
         self.brain_ref = brain
-        self.slot = brain.add_slot(learning.index, observer, rewards)
+        self.slot = brain.add_slot(learning.index, observer, settings.step_rewards())
         self.goal_ref = learning.runtime.goal(settings.goal, settings.target, learning.index)
 
     def tick(self) -> Status:

@@ -44,15 +44,26 @@ class BrainKind(StrEnum):
     """Drives learning composite nodes: its actions choose children; it sees which are left."""
 
 
+EVENTS = ("wall_contact", "rule_break", "task_completed", "item_picked")
+"""Events of a copy's episode that earn learning action nodes a reward, in the column order
+of ``ScenarioWorld.event_counts``."""
+
+
 @dataclass(frozen=True, slots=True)
 class StepRewards:
     """Reward a learning action node gets after every control step it acted in (negative
-    values are costs): ``per_step`` always, ``wall_contact`` per new wall contact, and
-    ``rule_break`` per broken rule of the scenario."""
+    values are costs): ``per_step`` always, and per event of its copy in that step:
+    ``wall_contact`` per new wall contact, ``rule_break`` per broken rule of the scenario,
+    ``task_completed`` per task done and ``item_picked`` per item picked up."""
 
     per_step: float = 0.0
     wall_contact: float = 0.0
     rule_break: float = 0.0
+    task_completed: float = 0.0
+    item_picked: float = 0.0
+
+    def per_event(self) -> tuple[float, ...]:
+        return tuple(getattr(self, name) for name in EVENTS)
 
 
 NO_STEP_REWARDS = StepRewards()
@@ -77,6 +88,7 @@ class Brain:
         self.ledger = ledger
         self.learner: Learner | None = None
         self.learning = not settings.frozen
+        self.action_repeat = settings.action_repeat if kind is BrainKind.ACTION else 1
         self.deterministic = False
         self.action_noise: Callable[[np.ndarray], ActionNoise] | None = None
         """Noise of a batch of requests from their copies (a stochastic evaluation's
@@ -124,8 +136,9 @@ class Brain:
         self.slot_copy = np.asarray(self._copies, dtype=np.int64).reshape(-1)
         self.slot_observer = np.asarray(self._observer_ids, dtype=np.int64).reshape(-1)
         self.per_step = np.array([r.per_step for r in self._step_rewards], dtype=np.float64)
-        self.wall_penalty = np.array([r.wall_contact for r in self._step_rewards])
-        self.rule_penalty = np.array([r.rule_break for r in self._step_rewards])
+        self.event_reward = np.array(
+            [r.per_event() for r in self._step_rewards], dtype=np.float64
+        ).reshape(-1, len(EVENTS))
         action_shape = (slots,) if self.space.discrete else (slots, actions)
         action_dtype = np.int64 if self.space.discrete else np.float32
         self.pending = np.zeros(slots, dtype=bool)
@@ -138,6 +151,7 @@ class Brain:
         self.slot_return = np.zeros(slots, dtype=np.float64)
         self.choice = np.full(slots, -1, dtype=np.int64)
         self.requested_tick = np.full(slots, -1, dtype=np.int64)
+        self.decided_tick = np.zeros(slots, dtype=np.int64)
         self._request_slots = np.zeros(slots, dtype=np.int64)
         self._request_index = np.zeros(slots, dtype=np.int64)
         self._request_masks = np.ones((slots, actions), dtype=bool)
@@ -147,7 +161,9 @@ class Brain:
         self._world_rows = np.zeros((slots, self.world_obs_size), dtype=np.float32)
         self._obs_rows = np.zeros((slots, self.obs_size), dtype=np.float32)
         self._reward_scratch = np.zeros(slots, dtype=np.float64)
-        self._onset_scratch = np.zeros(slots, dtype=np.float64)
+        self._onset_scratch = np.zeros((slots, len(EVENTS)), dtype=np.float64)
+        used = self.event_reward.any(axis=0)
+        self._event_columns = [int(c) for c in np.flatnonzero(used[1:]) + 1]
         self.staging = Staging(slots, self.obs_size, self.space)
         self.plans = Plans(slots, self.obs_size, actions) if self.kind is BrainKind.OPTION else None
 
@@ -200,6 +216,9 @@ class Brain:
         plan_rows = self._request_plan[:count][keep]
         if self.kind is BrainKind.ACTION:
             self.requested_tick[slots] = self.tick_id
+            if self.action_repeat > 1:
+                slots = self._hold_actions(slots)
+                plan_rows = plan_rows[: slots.shape[0]]  # all False: actions are not planned
         obs = self._observe(slots, masks)
         self._close_open(slots, obs, masks)
         if plan_rows.any():
@@ -212,6 +231,22 @@ class Brain:
             self._decide(slots, obs, masks)
         self.flush()
         return slots
+
+    def _hold_actions(self, slots: np.ndarray) -> np.ndarray:
+        """``action_repeat``: a slot whose open decision has lasted fewer control steps than
+        the repeat keeps its action (written again, since another node may have driven the
+        copy meanwhile); returns the slots that decide anew."""
+        # counted in control steps (tick ids), so that loops that route no rewards hold too
+        age = self.tick_id - self.decided_tick[slots]
+        held = self.pending[slots] & (age < self.action_repeat)
+        if not held.any():
+            return slots
+        holding = slots[held]
+        if self.action_out is not None:
+            self.action_out[self.slot_copy[holding]] = self.space.to_env(
+                self.pending_action[holding]
+            )
+        return slots[~held]
 
     def _observe(self, slots: np.ndarray, masks: np.ndarray | None) -> np.ndarray:
         count = slots.shape[0]
@@ -270,6 +305,7 @@ class Brain:
             self.pending_mask[slots] = masks
         self.pending_reward[slots] = 0.0
         self.pending_steps[slots] = 0
+        self.decided_tick[slots] = self.tick_id
 
     def _close_open(self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray | None) -> None:
         """Close the open transitions of ``slots``: the decision now made ends the last one."""
@@ -326,20 +362,22 @@ class Brain:
         if self.plans is not None:
             self.plans.clear(slot)
 
-    def after_world_step(self, wall_contacts: np.ndarray, rule_breaks: np.ndarray) -> None:
+    def after_world_step(self, onsets: np.ndarray) -> None:
         """One control step passed: count it for every open transition, and give learning
-        action nodes their per-step rewards (costs, wall and rule penalties of their copy)."""
+        action nodes their per-step rewards: the per-step cost and, per event of ``EVENTS``
+        their copy had in this step (``onsets``, one row per copy), that event's reward."""
         if self.slot_count == 0:
             return
         self.pending_steps += self.pending
         if self.kind is not BrainKind.ACTION:
             return
-        reward, onsets = self._reward_scratch, self._onset_scratch
-        np.take(wall_contacts, self.slot_copy, out=onsets)
-        np.multiply(self.wall_penalty, onsets, out=reward)
-        np.take(rule_breaks, self.slot_copy, out=onsets)
-        onsets *= self.rule_penalty
-        reward += onsets
+        reward, per_slot = self._reward_scratch, self._onset_scratch
+        np.take(onsets, self.slot_copy, axis=0, out=per_slot)
+        per_slot *= self.event_reward
+        # summed event by event, in EVENTS order, so that the float sums stay the same
+        reward[:] = per_slot[:, 0]
+        for column in self._event_columns:
+            reward += per_slot[:, column]
         reward += self.per_step
         reward *= self.pending
         self.pending_reward += reward

@@ -3,8 +3,8 @@
 One ``EpisodeRunner.step`` is one control step of all copies (DESIGN.md, "Execution with
 learning nodes"): the trees are ticked and every decision answered (``ControlLoop``, then
 scripted answerers such as the navigator of ``MoveTo``), the actions become the controls,
-the world steps, and the per-step rewards (costs, new wall contacts, new broken rules) go to
-the learning nodes that acted. A copy's
+the world steps, and the per-step rewards (costs, and the events of ``EVENTS``: new wall
+contacts, broken rules, completed tasks, picked items) go to the learning nodes that acted. A copy's
 episode ends when its tree's root returns SUCCESS or FAILURE (score and time are taken at
 that tick) or at the time limit; the tree is halted (running learning nodes end truncated)
 and the copy is reset in place, so its tree starts again on the next step.
@@ -20,7 +20,7 @@ import numpy as np
 
 from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brain import EVENTS, Brain
 from mdrlbt.learning.control_loop import ControlLoop, finished
 
 
@@ -49,12 +49,9 @@ class ScenarioWorld(Protocol):
 
     def scores(self) -> np.ndarray: ...
 
-    def wall_contacts(self) -> np.ndarray:
-        """Wall contacts of each copy's episode so far (a count that only grows)."""
-        ...
-
-    def rule_breaks(self) -> np.ndarray:
-        """Broken rules of each copy's episode so far (a count that only grows)."""
+    def event_counts(self) -> np.ndarray:
+        """(n_envs, len(EVENTS)): each copy's count of every rewarded event in its episode so
+        far (counts that only grow within an episode)."""
         ...
 
     def timed_out(self) -> np.ndarray: ...
@@ -93,10 +90,8 @@ class EpisodeRunner:
         self.answerers = list(answerers)
         self.copies = np.arange(world.n_envs)
         self.episode_steps = np.zeros(world.n_envs, dtype=np.int64)
-        self._walls = world.wall_contacts().astype(np.float64)
-        self._rules = world.rule_breaks().astype(np.float64)
-        self._wall_onsets = np.zeros(world.n_envs)
-        self._rule_onsets = np.zeros(world.n_envs)
+        self._counts = world.event_counts().astype(np.float64)
+        self._onsets = np.zeros((world.n_envs, len(EVENTS)))
         self.total_steps = 0
 
     def step(self) -> EpisodeResults | None:
@@ -112,13 +107,11 @@ class EpisodeRunner:
             answerer.answer()
         world.set_actions(self.action_out)
         world.step()
-        wall_onsets, rule_onsets = self._wall_onsets, self._rule_onsets
-        np.subtract(world.wall_contacts(), self._walls, out=wall_onsets)
-        np.subtract(world.rule_breaks(), self._rules, out=rule_onsets)
-        self._walls += wall_onsets
-        self._rules += rule_onsets
+        onsets = self._onsets
+        np.subtract(world.event_counts(), self._counts, out=onsets)
+        self._counts += onsets
         for brain in self.brains:
-            brain.after_world_step(wall_onsets, rule_onsets)
+            brain.after_world_step(onsets)
         self.episode_steps += 1
         self.total_steps += world.n_envs
         out_of_time = world.timed_out() | (self.episode_steps >= self.max_episode_steps)
@@ -153,5 +146,4 @@ class EpisodeRunner:
         self.world.reset(copies)
         self.ledger[copies] = 0.0
         self.episode_steps[copies] = 0
-        self._walls[copies] = self.world.wall_contacts()[copies]
-        self._rules[copies] = self.world.rule_breaks()[copies]
+        self._counts[copies] = self.world.event_counts()[copies]

@@ -25,9 +25,12 @@ REWARD_PORTS = (
     ("step_penalty", "Reward added every step", 0.0),
     ("wall_penalty", "Reward on a wall contact", 0.0),
     ("violation_penalty", "Reward on a broken rule", 0.0),
+    ("task_reward", "Reward per task completed while the node runs", 0.0),
+    ("item_reward", "Reward per item picked up while the node runs", 0.0),
 )
 """A ``Learn`` node's reward constants: port name, description, default. A port left out
-takes the brain's ``rewards:`` value, else this default."""
+takes the brain's ``rewards:`` value, else the scenario's (its task file's ``reward:`` block,
+see ``mdrlbt.training.sim_binding.scenario_rewards``), else this default."""
 
 LEARN = NodeType(
     "Learn",
@@ -56,7 +59,7 @@ LEARN = NodeType(
                 float,
                 default=None,
                 description=f"{text} (default: the brain's "
-                f"'rewards: {{{name}: ...}}', else {default})",
+                f"'rewards: {{{name}: ...}}', else the scenario's, else {default})",
             )
             for name, text, default in REWARD_PORTS
         ),

@@ -37,6 +37,12 @@ GoalFactory = Callable[[str, str, int], Goal]
 """Resolves a goal predicate and its object (``reach``, ``victim``) for a copy; raises
 ``ValueError`` naming the valid choices when they name none."""
 ObserverFactory = Callable[["Brain", "TreeNode"], Observer]
+RewardDefaults = Callable[[str], dict[str, float]]
+"""The scenario's defaults of a ``Learn`` node's reward constants, for the node's goal."""
+
+
+def NO_REWARD_DEFAULTS(goal: str) -> dict[str, float]:  # noqa: N802 - a constant function
+    return {}
 
 
 @dataclass
@@ -50,6 +56,7 @@ class LearningRuntime:
     """Reward earned by the learning action nodes of each copy since its episode began."""
     goal: GoalFactory
     observer: ObserverFactory
+    reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS
 
     def copy(self, index: int) -> CopyLearning:
         return CopyLearning(self, index)

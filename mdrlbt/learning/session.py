@@ -15,7 +15,14 @@ import numpy as np
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brain import Brain, BrainKind, LearnerFactory
 from mdrlbt.learning.episodes import DecisionSource, EpisodeRunner, ScenarioWorld
-from mdrlbt.learning.runtime import GoalFactory, LearningRuntime, ObserverFactory, attach_tree
+from mdrlbt.learning.runtime import (
+    NO_REWARD_DEFAULTS,
+    GoalFactory,
+    LearningRuntime,
+    ObserverFactory,
+    RewardDefaults,
+    attach_tree,
+)
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
 
@@ -46,6 +53,7 @@ def make_runtime(
     times: np.ndarray,
     goal: GoalFactory,
     observer: ObserverFactory,
+    reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS,
 ) -> LearningRuntime:
     ledger = np.zeros(n_envs, dtype=np.float64)
     brains = {
@@ -54,7 +62,7 @@ def make_runtime(
         )
         for spec in specs
     }
-    return LearningRuntime(brains, times, ledger, goal, observer)
+    return LearningRuntime(brains, times, ledger, goal, observer, reward_defaults)
 
 
 def build_session(

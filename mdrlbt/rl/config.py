@@ -95,13 +95,15 @@ class RewardSignals(Strict):
 class NodeRewards(Strict):
     """Not an ML-Agents key: defaults for the reward constants of the ``Learn`` nodes that
     use the brain (``success_reward``, ...); a node's own attribute wins over these, and
-    these win over the node type's defaults."""
+    these win over the scenario's and the node type's defaults."""
 
     success_reward: float | None = None
     failure_reward: float | None = None
     step_penalty: float | None = None
     wall_penalty: float | None = None
     violation_penalty: float | None = None
+    task_reward: float | None = None
+    item_reward: float | None = None
 
 
 class BrainSettings(Strict):
@@ -126,6 +128,11 @@ class BrainSettings(Strict):
     only where the rollout buffer ends, as before the setting acted; every cut also happens
     there. Refused with SAC (``inactive_settings``): its one-step targets follow no
     trajectory (ML-Agents' SAC uses it only to batch experiences into the replay buffer)."""
+    action_repeat: Annotated[int, Field(gt=0)] = 1
+    """Not an ML-Agents key (its ``DecisionRequester.DecisionPeriod`` plays this part in a
+    Unity scene): control steps each decision of an action brain is held for. One
+    transition then spans them (an SMDP step, discounted by gamma to the power of its
+    steps), which widens the gaps between action values that Q-learning must resolve."""
     max_steps: Annotated[int, Field(gt=0)] = 500000
     init_from: str | None = None
     frozen: bool = False

@@ -26,7 +26,13 @@ from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.tree_checks import NAVIGATING_KINDS
-from mdrlbt.training.sim_binding import ACTION_SPACES, GoalFactory, ObserverCache, SimWorld
+from mdrlbt.training.sim_binding import (
+    ACTION_SPACES,
+    GoalFactory,
+    ObserverCache,
+    ScenarioRewards,
+    SimWorld,
+)
 
 TARGETED_GOALS = ("reach", "task", "hold")
 """Goals whose problems are in their ``target`` (the predicate itself is fine)."""
@@ -191,7 +197,12 @@ def start_session(prepared: Prepared, seed: int) -> Session:
     sim, blueprint = prepared.sim, prepared.blueprint
     world = sim.world
     runtime = make_runtime(
-        prepared.specs, sim.n_envs, sim.times(), GoalFactory(sim), ObserverCache(sim)
+        prepared.specs,
+        sim.n_envs,
+        sim.times(),
+        GoalFactory(sim),
+        ObserverCache(sim),
+        ScenarioRewards(world),
     )
     order = {name: index for index, name in enumerate(runtime.brains)}
     continuous = any(s.kind is BrainKind.ACTION and not s.space.discrete for s in prepared.specs)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from mdrlbt.bt.node import TreeNode
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brain import EVENTS, Brain
 from mdrlbt.learning.runtime import Goal
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.copy_view import CopyView
@@ -44,6 +44,7 @@ class SimWorld:
         self.version = [0]
         self.decision_seconds = float(world.scene.decision_seconds)
         self.time_limit = float(world.config.time_limit)
+        self._counts = np.zeros((world.n_envs, len(EVENTS)), dtype=np.int64)
 
     def set_actions(self, actions: np.ndarray) -> None:
         self.world.set_actions(actions)
@@ -78,11 +79,15 @@ class SimWorld:
     def scores(self) -> np.ndarray:
         return self.world.scores()
 
-    def wall_contacts(self) -> np.ndarray:
-        return self.world.state.wall_contacts
-
-    def rule_breaks(self) -> np.ndarray:
-        return self.world.state.violations.sum(axis=1)
+    def event_counts(self) -> np.ndarray:
+        """Columns in ``EVENTS`` order: wall contacts, broken rules, tasks done, items held."""
+        state = self.world.state
+        counts = self._counts
+        counts[:, 0] = state.wall_contacts
+        counts[:, 1] = state.violations.sum(axis=1)
+        counts[:, 2] = (state.done & state.required).sum(axis=1)
+        counts[:, 3] = state.holding.sum(axis=1)
+        return counts
 
     def timed_out(self) -> np.ndarray:
         return self.world.state.timed_out
@@ -93,6 +98,35 @@ class SimWorld:
 
     def observation_size(self, groups: list[str]) -> int:
         return sum(self.world.sizes[g] for g in groups)
+
+
+SPANNING_GOALS = ("complete", "")
+"""Goals that span several tasks: their nodes earn the scenario's task and item rewards."""
+
+
+class ScenarioRewards:
+    """Defaults of ``Learn`` reward constants from the task file's ``reward:`` block (the
+    shaped reward a flat agent of the gym env gets), so every node speaks the scene's scale:
+    the per-decision cost, the wall and rule costs, and for nodes whose goal spans the
+    episode (``complete``, or none) the reward per task done and item picked, with
+    ``all_completed`` as the success reward of ``complete``."""
+
+    def __init__(self, world: World) -> None:
+        self.spec = world.config.reward
+
+    def __call__(self, goal: str) -> dict[str, float]:
+        spec = self.spec
+        defaults = {
+            "step_penalty": spec.per_decision,
+            "wall_penalty": spec.wall_contact,
+            "violation_penalty": spec.violation,
+        }
+        if goal in SPANNING_GOALS:
+            defaults["task_reward"] = spec.task_completed
+            defaults["item_reward"] = spec.item_picked
+        if goal == "complete":
+            defaults["success_reward"] = spec.all_completed
+        return defaults
 
 
 class GroupsObserver:

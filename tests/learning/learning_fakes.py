@@ -13,7 +13,7 @@ from mdrlbt.bt.node import ActionNode, TreeNode
 from mdrlbt.bt.ports import Constant
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.brain import EVENTS, Brain, BrainKind
 from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.observers import ArrayObserver, Observer
 from mdrlbt.learning.runtime import CopyLearning
@@ -66,6 +66,7 @@ class FakeWorldBase:
         self.finished = np.zeros(n_envs, dtype=bool)
         self.walls = np.zeros(n_envs, dtype=np.int64)
         self.rules = np.zeros(n_envs, dtype=np.int64)
+        self.tasks = np.zeros(n_envs, dtype=np.int64)
         self.resets = 0
 
     def mark_finished(self, mask: np.ndarray) -> None:
@@ -74,11 +75,10 @@ class FakeWorldBase:
     def times(self) -> np.ndarray:
         return self.time
 
-    def wall_contacts(self) -> np.ndarray:
-        return self.walls
-
-    def rule_breaks(self) -> np.ndarray:
-        return self.rules
+    def event_counts(self) -> np.ndarray:
+        counts = np.zeros((self.n_envs, len(EVENTS)), dtype=np.int64)
+        counts[:, 0], counts[:, 1], counts[:, 2] = self.walls, self.rules, self.tasks
+        return counts
 
     def timed_out(self) -> np.ndarray:
         return self.time >= self.time_limit
@@ -91,6 +91,7 @@ class FakeWorldBase:
         self.finished[copies] = False
         self.walls[copies] = 0
         self.rules[copies] = 0
+        self.tasks[copies] = 0
         self.resets += len(copies)
 
 
@@ -228,7 +229,8 @@ class PointGoal:
 
 
 def settings(algorithm: str = "ppo", **hyper: Any) -> BrainSettings:
-    extra = {k: hyper.pop(k) for k in ("frozen", "init_from", "rewards") if k in hyper}
+    brain_keys = ("frozen", "init_from", "rewards", "action_repeat")
+    extra = {k: hyper.pop(k) for k in brain_keys if k in hyper}
     network = hyper.pop("network_settings", {"hidden_units": 32, "num_layers": 2})
     gamma = hyper.pop("gamma", 0.99)
     return BrainSettings.model_validate(
@@ -251,6 +253,7 @@ def session(
     seed: int = 0,
     max_episode_steps: int = 1000,
     learners: Callable[[Brain], Any] | None = None,
+    reward_defaults: Callable[[str], dict[str, float]] | None = None,
 ) -> Session:
     specs = [
         BrainSpec(name, brain_settings, kind, space, observers[name].size)
@@ -266,6 +269,7 @@ def session(
         world.times(),
         goal or no_goal,
         lambda brain, node: observers[brain.name],
+        reward_defaults or (lambda goal: {}),
     )
 
     def make_tree(copy: int) -> Tree:
@@ -286,18 +290,20 @@ def line_observer(world: LineWorld) -> ArrayObserver:
 
 
 class RecordingLearner:
-    """Wraps a learner and keeps a copy of every batch handed to it."""
+    """Wraps a learner and keeps a copy of every batch handed to it, and counts its acts."""
 
     def __init__(self, inner: Any) -> None:
         self.inner = inner
         self.space = inner.space
         self.batches: list[dict[str, np.ndarray | None]] = []
+        self.acts = 0
 
     @property
     def steps(self) -> int:
         return self.inner.steps
 
     def act(self, obs: np.ndarray, mask: np.ndarray | None = None, deterministic: bool = False):  # noqa: ANN201
+        self.acts += 1
         return self.inner.act(obs, mask, deterministic)
 
     def record(self, batch: Any) -> None:
