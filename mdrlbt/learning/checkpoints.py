@@ -26,6 +26,8 @@ from mdrlbt.rl.errors import CheckpointError
 FORMAT = "mdrlbt-checkpoint/1"
 COUNTERS = ("steps", "updates", "steps_since_update")
 BUFFER_COLUMNS = (
+    "stamp",
+    "following",
     "obs",
     "next_obs",
     "actions",

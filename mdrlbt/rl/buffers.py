@@ -132,18 +132,58 @@ def horizon_cuts(
 
 
 class ReplayBuffer(TransitionStore):
-    """Circular replay memory for SAC; sampling draws indices from a seeded numpy generator."""
+    """Circular replay memory for SAC that also links each transition to the same slot's next
+    one, so that a sample can be extended to an n-step return.
+
+    ``stamp`` numbers every row by its arrival (0, 1, 2, ... over the whole run);
+    ``following`` holds the stamp of the slot's next transition, or -1 when the row ended its
+    slot's episode or nothing followed yet. A link is live while the row it names still holds
+    that stamp (the ring has not written over it).
+    """
 
     def __init__(self, capacity: int, obs_size: int, space: ActionSpace) -> None:
         super().__init__(capacity, obs_size, space)
         self.size = 0
         self.cursor = 0
+        self.stamp = np.full(capacity, -1, dtype=np.int64)
+        self.following = np.full(capacity, -1, dtype=np.int64)
+        self._last_stamp = np.full(0, -1, dtype=np.int64)
+
+    @property
+    def added(self) -> int:
+        return int(self.stamp[self.cursor - 1]) + 1 if self.size else 0
 
     def add(self, batch: Transitions) -> None:
-        index = (self.cursor + np.arange(len(batch))) % self.capacity
+        count = len(batch)
+        index = (self.cursor + np.arange(count)) % self.capacity
+        stamps = self.added + np.arange(count, dtype=np.int64)
         self.write(index, batch)
-        self.cursor = int((self.cursor + len(batch)) % self.capacity)
-        self.size = min(self.size + len(batch), self.capacity)
+        self.stamp[index] = stamps
+        self.following[index] = -1
+        self._link(batch, stamps)
+        self.cursor = int((self.cursor + count) % self.capacity)
+        self.size = min(self.size + count, self.capacity)
+
+    def _link(self, batch: Transitions, stamps: np.ndarray) -> None:
+        slots = np.asarray(batch.slots, dtype=np.int64)
+        if slots.size and slots.max() >= self._last_stamp.shape[0]:
+            grown = np.full(int(slots.max()) + 1, -1, dtype=np.int64)
+            grown[: self._last_stamp.shape[0]] = self._last_stamp
+            self._last_stamp = grown
+        previous = self._last_stamp[slots]
+        linked = previous >= 0
+        rows = previous[linked] % self.capacity
+        live = self.stamp[rows] == previous[linked]
+        self.following[rows[live]] = stamps[linked][live]
+        ended = np.asarray(batch.terminated) | np.asarray(batch.truncated)
+        self._last_stamp[slots] = np.where(ended, -1, stamps)
+
+    def next_rows(self, rows: np.ndarray) -> np.ndarray:
+        """The row of each row's following transition, or -1 where none is live."""
+        following = self.following[rows]
+        candidate = following % self.capacity
+        live = (following >= 0) & (self.stamp[candidate] == following)
+        return np.where(live, candidate, -1)
 
     def sample_indices(self, rng: np.random.Generator, batch_size: int) -> np.ndarray:
         return rng.integers(0, self.size, size=batch_size)

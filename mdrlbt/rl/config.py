@@ -53,6 +53,10 @@ class SACHyperparameters(Strict):
     ``steps_per_update``). Unset (``None``), each gradient step also updates them on its own
     minibatch, which is that default. Refused without a curiosity or rnd signal, where it
     would do nothing (``inactive_settings``)."""
+    n_step_return: Annotated[int, Field(ge=1)] = 1
+    """Not an ML-Agents key: critic targets sum up to this many transitions of a slot before
+    bootstrapping (Rainbow's n-step returns), which carries a sparse reward back n times
+    faster; 1 is the one-step target of the SAC papers."""
     save_replay_buffer: bool = False
     target_entropy_scale: Annotated[float, Field(gt=0)] = 0.98
     """Not an ML-Agents key: discrete SAC's target entropy is this scale times log|A|

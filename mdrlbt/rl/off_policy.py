@@ -32,23 +32,46 @@ from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 
 class SampledBatch:
-    """Tensors of one replay minibatch (observations already normalized)."""
+    """Tensors of one replay minibatch (observations already normalized).
+
+    With ``n_step_return`` n > 1 each sampled transition is extended along its slot by up to
+    n - 1 following ones (fewer where its episode ended or nothing followed yet):
+    the reward becomes Σ_j γ^(k_0+…+k_(j-1)) r_j, the discount γ^(Σ k_j), and the next
+    observation and termination those of the last transition used. Like Rainbow's n-step
+    targets it ignores that later actions came from older policies and adds no entropy terms
+    for the intermediate steps; ``step_next_obs`` keeps the one-step next observation for the
+    reward signals (curiosity, RND), which model single transitions.
+    """
 
     def __init__(self, learner: OffPolicyLearner, index: np.ndarray) -> None:
         buf = learner.buffer
         normalize = learner.normalizer.normalize
+        gamma = learner.gamma
+        rewards = buf.rewards[index].astype(np.float64)
+        discounts = np.power(gamma, buf.steps[index].astype(np.float64))
+        last = index
+        going = ~(buf.terminated[index] | buf.truncated[index])
+        for _ in range(learner.hp.n_step_return - 1):
+            following = buf.next_rows(last)
+            going &= following >= 0
+            if not going.any():
+                break
+            rows = following[going]
+            rewards[going] += discounts[going] * buf.rewards[rows]
+            discounts[going] *= np.power(gamma, buf.steps[rows].astype(np.float64))
+            last = np.where(going, following, last)
+            going[going] = ~(buf.terminated[rows] | buf.truncated[rows])
         self.obs = torch.from_numpy(normalize(buf.obs[index]))
-        self.next_obs = torch.from_numpy(normalize(buf.next_obs[index]))
+        self.step_next_obs = torch.from_numpy(normalize(buf.next_obs[index]))
+        self.next_obs = (
+            self.step_next_obs if last is index else torch.from_numpy(normalize(buf.next_obs[last]))
+        )
         self.actions = torch.from_numpy(buf.actions[index])
-        self.rewards = torch.from_numpy(buf.rewards[index])
-        self.discounts = torch.from_numpy(
-            np.power(learner.gamma, buf.steps[index]).astype(np.float32)
-        )
-        self.not_terminated = torch.from_numpy((~buf.terminated[index]).astype(np.float32))
+        self.rewards = torch.from_numpy(rewards.astype(np.float32))
+        self.discounts = torch.from_numpy(discounts.astype(np.float32))
+        self.not_terminated = torch.from_numpy((~buf.terminated[last]).astype(np.float32))
         self.masks = None if buf.masks is None else torch.from_numpy(buf.masks[index])
-        self.next_masks = (
-            None if buf.next_masks is None else torch.from_numpy(buf.next_masks[index])
-        )
+        self.next_masks = None if buf.next_masks is None else torch.from_numpy(buf.next_masks[last])
 
 
 class OffPolicyLearner:
@@ -131,9 +154,10 @@ class OffPolicyLearner:
         rewards = self.extrinsic_strength * batch.rewards
         for name, signal in self.signals.items():
             strength = getattr(self.settings.reward_signals, name).strength
-            rewards = rewards + strength * signal.rewards(batch.obs, batch.actions, batch.next_obs)
+            step_next = batch.step_next_obs
+            rewards = rewards + strength * signal.rewards(batch.obs, batch.actions, step_next)
             if not own_cadence:
-                loss = signal.loss(batch.obs, batch.actions, batch.next_obs)
+                loss = signal.loss(batch.obs, batch.actions, step_next)
                 self.step({name: loss}, signal.optimizer)
         if own_cadence and self.signals:
             self._update_signals_on_their_cadence()
@@ -153,7 +177,7 @@ class OffPolicyLearner:
             ).numpy()
             own = SampledBatch(self, index)
             for name, signal in self.signals.items():
-                loss = signal.loss(own.obs, own.actions, own.next_obs)
+                loss = signal.loss(own.obs, own.actions, own.step_next_obs)
                 self.step({name: loss}, signal.optimizer)
 
     def bind_actor_critic(self, actor: nn.Module, critic: TwinCritic) -> None:
