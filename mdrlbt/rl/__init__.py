@@ -30,9 +30,9 @@ extrinsic reward, weighted by their strength, under the extrinsic gamma.
 Speed on small CPUs: PPO acts through a numpy mirror of its policy network (views sharing
 memory with the torch parameters, ~10x cheaper than a torch forward at acting batch sizes),
 buffers are preallocated numpy arrays filled a batch at a time, twin critics and PPO's
-policy/value pair run as one batched matmul per layer, optimizers are fused Adam. One torch
-thread is fastest below batches of ~64 (NOTES-mujoco-torch.md): callers choose it with
-``torch.set_num_threads(1)``, as the tests and ``bench/bench_rl.py`` do.
+policy/value pair run as one batched matmul per layer, optimizers are fused Adam. Building a
+learner pins torch to one thread (``threads.LEARNER_THREADS``): results then do not depend on
+the thread settings, and one thread is as fast below batches of ~64 (NOTES-mujoco-torch.md).
 
 Modules: ``ppo``, ``sac``, ``sac_discrete`` (algorithms); ``off_policy`` (what both SACs share);
 ``reward_signals`` (ICM, RND); ``networks``, ``buffers``, ``normalizers``, ``sampling``,

@@ -6,7 +6,7 @@ from mdrlbt.rl.config import BrainSettings, inactive_settings
 from mdrlbt.rl.ppo import PPO
 from mdrlbt.rl.sac import SAC
 from mdrlbt.rl.sac_discrete import DiscreteSAC
-from mdrlbt.rl.threads import limit_blas_threads
+from mdrlbt.rl.threads import limit_blas_threads, pin_torch_threads
 from mdrlbt.rl.transitions import ActionSpace
 
 Algorithm = PPO | SAC | DiscreteSAC
@@ -18,13 +18,15 @@ def make_learner(
     """PPO, or SAC (continuous) / DiscreteSAC (discrete) for ``algorithm: sac``.
 
     ``max_batch`` bounds how many transitions one ``record`` call may bring (PPO's slack).
-    Building a learner limits BLAS to one thread for the whole process (see ``threads``).
+    Building a learner limits BLAS and torch to one thread for the whole process (see
+    ``threads``): the same seed then gives the same run whatever the thread settings.
     Settings that would have no effect (``config.inactive_settings``) raise ``ValueError``.
     """
     inactive = inactive_settings(settings)
     if inactive:
         raise ValueError("; ".join(f"{problem} ({fix})" for _key, problem, fix in inactive))
     limit_blas_threads()
+    pin_torch_threads()
     seed = 0 if settings.seed is None else settings.seed
     if settings.algorithm == "ppo":
         return PPO(settings, obs_size, space, seed=seed, max_batch=max_batch)

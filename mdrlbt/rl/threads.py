@@ -1,4 +1,5 @@
-"""One BLAS thread for the process, so numpy's small matmuls do not fight MuJoCo's threads.
+"""One BLAS thread and one torch thread for the process: numpy's small matmuls must not fight
+MuJoCo's threads, and a seed must give the same run whatever the thread settings.
 
 PPO acts with a numpy mirror of its policy (``networks.NumpyMLP``). With OpenBLAS free to use
 both cores, its worker threads contend with ``mujoco.batch.Batch``'s thread pool: one small
@@ -16,6 +17,14 @@ from __future__ import annotations
 
 from threadpoolctl import threadpool_limits
 
+LEARNER_THREADS = 1
+"""Torch threads of every learner. A matmul split over another number of threads sums in
+another order: exp2 BT_ppo with seed 0 reached 6.7 with ``OMP_NUM_THREADS=1`` and 68.9 with
+two threads. Pinned, a seed gives the same checkpoints bit for bit on any machine of this
+kind, whatever ``OMP_NUM_THREADS`` or ``torch.set_num_threads`` said before (a test checks
+it). At these networks' batch sizes (at most a few thousand rows of 64-256 units) one thread
+costs the updates little, and leaves the second core to MuJoCo's pool."""
+
 _limited = False
 
 
@@ -25,3 +34,12 @@ def limit_blas_threads() -> None:
     if not _limited:
         threadpool_limits(limits=1, user_api="blas")
         _limited = True
+
+
+def pin_torch_threads() -> None:
+    """Run torch on ``LEARNER_THREADS`` threads (intra-op), so that results do not depend on
+    the caller's thread settings."""
+    import torch
+
+    if torch.get_num_threads() != LEARNER_THREADS:
+        torch.set_num_threads(LEARNER_THREADS)
