@@ -16,6 +16,7 @@ from mdrlbt.bt.registry import _DEFAULT, Category, NodeType, PortSpec
 from mdrlbt.bt.unavailable import UnavailableLearningAction, UnavailableLearningComposite
 
 LEARNING_MODES = ("step", "order")
+REWARD_MODES = ("sum", "discounted")
 
 _BRAIN = PortSpec("brain", str, description="Name of the brain (policy) this node uses.")
 
@@ -104,6 +105,14 @@ def _composite(name: str, description: str) -> NodeType:
                 float,
                 default=1.0,
                 description="Factor on every child's reward (equation 12's normalization).",
+            ),
+            PortSpec(
+                "reward_mode",
+                str,
+                default="sum",
+                choices=REWARD_MODES,
+                description="'sum': equation (12)'s sum of a child's rewards; 'discounted': "
+                "each step's reward discounted within the child's run (sum of gamma^j r_j).",
             ),
         ),
         1,

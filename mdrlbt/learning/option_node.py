@@ -11,6 +11,8 @@ control steps (the learner discounts by ``gamma**k``) whose reward is equation (
     r_i = f1(T_i) + R_i       for a learning child: R_i its learning nodes' reward meanwhile
 
 times ``reward_scale`` (equation 12's normalization, a constant so targets stay stationary).
+With ``reward_mode="discounted"`` both terms are discounted step by step within the child's
+run (Σ_j γ^j r_j) instead of summed; f2 of a normal child then counts undiscounted at its end.
 A sequence ends with FAILURE on any child's failure and SUCCESS when all succeeded; a
 fallback ends with SUCCESS on any success and FAILURE when all failed (Definition 1). The
 episode ends with a terminal transition; a halt ends it truncated (bootstrapped).
@@ -35,6 +37,8 @@ import numpy as np
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS, Status
 from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.node_types import LEARNING_MODES as MODES
+from mdrlbt.learning.node_types import REWARD_MODES
 from mdrlbt.learning.runtime import (
     CopyLearning,
     LearningNode,
@@ -42,8 +46,6 @@ from mdrlbt.learning.runtime import (
     constant_ports,
     subtree_learns,
 )
-
-MODES = ("step", "order")
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,15 +57,21 @@ class OptionSettings:
     success_value: float = 1.0
     failure_value: float = -1.0
     reward_scale: float = 1.0
+    reward_mode: str = "sum"
+    """``sum``: equation (12)'s plain sum over the child's run; ``discounted``: each control
+    step's reward discounted within the run, Σ_j γ^j r_j (the SMDP return of Sutton, Precup
+    and Singh 1999), so that a child's reward counts less the later it comes."""
 
     @classmethod
     def from_ports(cls, node: ControlNode) -> OptionSettings:
         values = constant_ports(node, cls.__dataclass_fields__)
         settings = cls(**values)
-        if settings.mode not in MODES:
-            raise ValueError(
-                f"{node.label}: mode {settings.mode!r} is not one of {', '.join(MODES)}"
-            )
+        for name, value, valid in (
+            ("mode", settings.mode, MODES),
+            ("reward_mode", settings.reward_mode, REWARD_MODES),
+        ):
+            if value not in valid:
+                raise ValueError(f"{node.label}: {name} {value!r} is not one of {', '.join(valid)}")
         return settings
 
 
@@ -80,6 +88,9 @@ class LearningComposite(LearningNode, ControlNode):
         "awaiting",
         "child_started",
         "ledger_at_start",
+        "ledger_seen",
+        "discounted",
+        "gamma",
     )
     stop_on: ClassVar[Status]
     """The child status that ends the node at once (FAILURE for a sequence)."""
@@ -98,6 +109,9 @@ class LearningComposite(LearningNode, ControlNode):
         self.awaiting = False
         self.child_started = 0.0
         self.ledger_at_start = 0.0
+        self.ledger_seen = 0.0
+        self.discounted = 0.0
+        self.gamma = 1.0
 
     def attach(self, learning: CopyLearning) -> None:
         brain = learning.runtime.brain(self.settings.brain, self)
@@ -108,6 +122,7 @@ class LearningComposite(LearningNode, ControlNode):
             )
         self.brain_ref = brain
         self.runtime = learning.runtime
+        self.gamma = brain.settings.reward_signals.extrinsic.gamma
         self.copy = learning.index
         self.slot = brain.add_slot(learning.index, learning.runtime.observer(brain, self))
 
@@ -129,6 +144,8 @@ class LearningComposite(LearningNode, ControlNode):
                 brain.choice[self.slot] = -1
                 self.awaiting = False
                 self._start_child(choice)
+            elif self.settings.reward_mode == "discounted":
+                self._gather(brain)
             child_status = children[self.current].execute_tick()
             if child_status is RUNNING:
                 return RUNNING
@@ -153,15 +170,38 @@ class LearningComposite(LearningNode, ControlNode):
         assert self.runtime is not None
         self.current = index
         self.child_started = float(self.runtime.time[self.copy])
-        self.ledger_at_start = float(self.runtime.ledger[self.copy])
+        self.ledger_at_start = self.ledger_seen = float(self.runtime.ledger[self.copy])
+        self.discounted = 0.0
+
+    def _gather(self, brain: Brain) -> None:
+        """``discounted``: add what the child earned since the last tick, discounted by the
+        control steps before it was earned (the rewards of step j arrive at tick j + 1)."""
+        assert self.runtime is not None
+        ledger = float(self.runtime.ledger[self.copy])
+        if ledger != self.ledger_seen:
+            earned_at = max(int(brain.pending_steps[self.slot]) - 1, 0)
+            self.discounted += self.gamma**earned_at * (ledger - self.ledger_seen)
+            self.ledger_seen = ledger
+
+    def _time_reward(self, brain: Brain, seconds: float) -> float:
+        """f1: the time reward of the child's run, summed or discounted per control step."""
+        rate = self.settings.time_reward
+        steps = int(brain.pending_steps[self.slot])
+        if self.settings.reward_mode == "sum" or steps == 0 or self.gamma == 1.0:
+            return rate * seconds
+        per_step = rate * seconds / steps
+        return per_step * (1.0 - self.gamma**steps) / (1.0 - self.gamma)
 
     def _finish_child(self, brain: Brain, child_status: Status) -> Status | None:
         """Reward the finished child's decision (eq. 11); return the node's status if it ends."""
         assert self.runtime is not None
         settings, index = self.settings, self.current
         seconds = float(self.runtime.time[self.copy]) - self.child_started
-        reward = settings.time_reward * seconds
-        if self.child_learns[index]:
+        reward = self._time_reward(brain, seconds)
+        if self.child_learns[index] and settings.reward_mode == "discounted":
+            self._gather(brain)
+            reward += self.discounted
+        elif self.child_learns[index]:
             reward += float(self.runtime.ledger[self.copy]) - self.ledger_at_start
         elif child_status is SUCCESS:
             reward += settings.success_value

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from learning_fakes import (
+    ArrayObserver,
     Fail,
     LineWorld,
+    PointWorld,
     Spec,
     WalkTo,
     line_observer,
@@ -19,10 +22,12 @@ from learning_fakes import (
 
 from mdrlbt.bt.sequences import Sequence
 from mdrlbt.bt.timing import Timeout
+from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.brain import BrainKind
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.rl.transitions import ActionSpace
 
+MOVE4 = ActionSpace(True, 4)
 JOBS = [3, -1, 1]
 """From 0, visiting -1, 1, 3 (jobs 1, 2, 0) walks 5 units; the worst order walks 9."""
 CHEAPEST = (1, 2, 0)
@@ -182,3 +187,42 @@ def test_timeout_over_an_option_truncates_its_open_decision() -> None:
     assert learner.column("rewards").tolist() == [0.0]  # the child never finished
     # the bootstrap state is the one at the halt: position 3 units along, no child finished
     assert learner.column("next_obs")[0, -3:].tolist() == [1.0, 1.0, 1.0]
+
+
+def test_discounted_reward_mode_discounts_the_time_reward_within_each_child() -> None:
+    world = LineWorld(1, JOBS)
+    run = planner_session(world, LearningSequence, "step", walks(), learners=recording())
+    run.trees[0].root.settings = replace(run.trees[0].root.settings, reward_mode="discounted")
+    while world.resets == 0:
+        run.runner.step()
+    learner = run.brains["planner"].learner
+    gamma = PLANNER.reward_signals.extrinsic.gamma
+    steps = learner.column("steps").astype(int).tolist()
+    expected = [1.0 - sum(gamma**j for j in range(k)) for k in steps]
+    assert learner.column("rewards").tolist() == pytest.approx(expected, rel=1e-6)
+
+
+def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_they_came() -> None:
+    from test_step_rewards import ReachedAfter
+
+    world = PointWorld(1, seed=4, speed=0.01)
+    navigator = settings("ppo", buffer_size=512, batch_size=128)
+    planner = settings("ppo", buffer_size=512, batch_size=128, gamma=0.5)
+    learn = Spec(Learn, {"brain": "nav", "goal": "reach", "success_reward": 8.0})
+    tree = Spec(LearningSequence, {"brain": "planner", "reward_mode": "discounted"}, [learn])
+    run = session(
+        world,
+        tree,
+        {
+            "nav": (navigator, BrainKind.ACTION, MOVE4),
+            "planner": (planner, BrainKind.OPTION, ActionSpace(True, 1)),
+        },
+        {"nav": ArrayObserver(world.obs), "planner": ArrayObserver(world.obs)},
+        goal=lambda predicate, target, copy: ReachedAfter(world, 3.0),
+        learners=recording(),
+        reward_defaults=lambda goal: {"step_penalty": -1.0},
+    )
+    while run.runner.step() is None:
+        pass
+    # three steps at -1 each (discounted 1, .5, .25), then the success bonus at the third
+    assert run.brains["planner"].learner.column("rewards").tolist() == [-1.75 + 0.25 * 8.0]
