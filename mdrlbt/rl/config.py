@@ -58,9 +58,10 @@ class SACHyperparameters(Strict):
     bootstrapping (Rainbow's n-step returns), which carries a sparse reward back n times
     faster; 1 is the one-step target of the SAC papers."""
     save_replay_buffer: bool = False
-    target_entropy_scale: Annotated[float, Field(gt=0)] = 0.98
-    """Not an ML-Agents key: discrete SAC's target entropy is this scale times log|A|
-    (Christodoulou 2019 uses 0.98)."""
+    target_entropy_scale: Annotated[float, Field(gt=0)] = 0.2
+    """Discrete SAC's target entropy is this scale times log|A| (ML-Agents'
+    ``discrete_target_entropy_scale``, 0.2, which it does not expose as a key; Christodoulou
+    2019 uses 0.98, which kept this tool's navigators near a uniform policy)."""
 
 
 class NetworkSettings(Strict):

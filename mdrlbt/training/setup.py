@@ -21,6 +21,7 @@ from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
@@ -103,10 +104,12 @@ def brain_specs(doc: TreeDocument, blueprint: Blueprint, sim: SimWorld) -> list[
                     f"valid action spaces: {', '.join(ACTION_SPACES)}",
                     "brain.actions",
                 )
+            settings = with_defaults(settings, BrainKind.ACTION, sim.n_envs)
             specs.append(BrainSpec(name, settings, BrainKind.ACTION, space, world_size))
             continue
         node = uses.get(name)
         children = len(node.children) if node is not None else 1
+        settings = with_defaults(settings, BrainKind.OPTION, sim.n_envs)
         specs.append(
             BrainSpec(name, settings, BrainKind.OPTION, ActionSpace(True, children), world_size)
         )

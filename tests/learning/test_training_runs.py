@@ -65,7 +65,8 @@ SAC_PLANNER = """\
   planner:
     algorithm: sac
     observations: [tasks]
-    hyperparameters: {batch_size: 8, buffer_size: 500, save_replay_buffer: true}
+    hyperparameters: {batch_size: 8, buffer_size: 500, buffer_init_steps: 0,
+                      save_replay_buffer: true}
     network_settings: {hidden_units: 8, num_layers: 1}
 """
 

@@ -1,0 +1,87 @@
+"""Defaults for what a tree's brain leaves out, by the brain's role and the run's copies.
+
+The settings classes (``mdrlbt.rl.config``) carry ML-Agents' names and defaults. Those were
+made for Unity scenes; in this tool's scenes a brain that names only ``algorithm``,
+``observations`` and ``actions`` did not learn with them (discrete SAC stayed near a score of 0
+on fire_rescue_1, a PPO brain on fire_rescue_2 depended on luck of the seed). A brain of a tree
+file therefore gets these defaults for every key it does not set; a key it sets always wins.
+The values were chosen by measurement on the four scenes (the README's "Defaults" table gives
+the runs):
+
+- every brain normalizes its observations (the ray, target and self groups have very
+  different scales);
+- PPO action brains collect ``PPO_STEPS_PER_COPY`` steps of every copy per update, in 16
+  minibatches (8192 and 512 at the 32 copies of ``mdrlbt train``);
+- SAC action brains hold each decision ``SAC_ACTION_REPEAT`` control steps and learn from
+  ``SAC_N_STEP``-step returns, one gradient step per ``SAC_STEPS_PER_UPDATE`` decisions, with
+  a lower start temperature and ML-Agents' discrete target entropy: at 0.1 s decisions on a
+  frictionless floor one-step Q-targets hardly separate the four actions;
+- option brains (learning composite nodes) see a few decisions per episode, so their
+  buffers and update cadence are counted in decisions: PPO planners update every
+  ``PLANNER_DECISIONS_PER_COPY`` decisions of every copy, SAC planners take
+  ``1 / PLANNER_SAC_STEPS_PER_UPDATE`` gradient steps per decision.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from mdrlbt.learning.brain import BrainKind
+from mdrlbt.rl.config import BrainSettings
+
+PPO_STEPS_PER_COPY = 256
+PPO_MINIBATCHES = 16
+SAC_ACTION_REPEAT = 3
+SAC_N_STEP = 5
+SAC_STEPS_PER_UPDATE = 6.0
+PLANNER_DECISIONS_PER_COPY = 4
+PLANNER_SAC_STEPS_PER_UPDATE = 0.25
+
+SAC_ACTION_HYPERPARAMETERS: dict[str, Any] = {
+    "learning_rate": 1.0e-3,
+    "init_entcoef": 0.01,
+    "n_step_return": SAC_N_STEP,
+    "steps_per_update": SAC_STEPS_PER_UPDATE,
+    "buffer_init_steps": 1000,
+}
+SAC_OPTION_HYPERPARAMETERS: dict[str, Any] = {
+    "batch_size": 64,
+    "buffer_size": 20000,
+    "buffer_init_steps": 64,
+    "init_entcoef": 0.1,
+    "steps_per_update": PLANNER_SAC_STEPS_PER_UPDATE,
+}
+
+
+def _hyperparameters(settings: BrainSettings, kind: BrainKind, n_envs: int) -> dict[str, Any]:
+    if settings.algorithm == "sac":
+        return dict(
+            SAC_ACTION_HYPERPARAMETERS if kind is BrainKind.ACTION else SAC_OPTION_HYPERPARAMETERS
+        )
+    if kind is BrainKind.ACTION:
+        buffer_size = PPO_STEPS_PER_COPY * n_envs
+    else:
+        buffer_size = PLANNER_DECISIONS_PER_COPY * n_envs
+    given = settings.hyperparameters.get("buffer_size")
+    if isinstance(given, int) and given > 0:
+        buffer_size = given
+    return {
+        "buffer_size": buffer_size,
+        "batch_size": max(buffer_size // PPO_MINIBATCHES, 1)
+        if kind is BrainKind.ACTION
+        else max(buffer_size // 4, 1),
+    }
+
+
+def with_defaults(settings: BrainSettings, kind: BrainKind, n_envs: int) -> BrainSettings:
+    """``settings`` with this module's defaults filled in wherever the tree left a key out."""
+    hyperparameters = {**_hyperparameters(settings, kind, n_envs), **settings.hyperparameters}
+    update: dict[str, Any] = {"hyperparameters": hyperparameters}
+    if "normalize" not in settings.network_settings.model_fields_set:
+        update["network_settings"] = settings.network_settings.model_copy(
+            update={"normalize": True}
+        )
+    chosen = settings.model_fields_set
+    if settings.algorithm == "sac" and kind is BrainKind.ACTION and "action_repeat" not in chosen:
+        update["action_repeat"] = SAC_ACTION_REPEAT
+    return settings.model_copy(update=update)
