@@ -9,15 +9,18 @@ brains:
     algorithm: sac
     observations: [rays, target, self]
     actions: move4
-    hyperparameters:
+    hyperparameters:              # measured on fire_rescue_1: see the README's SAC runs
       batch_size: 128
       buffer_size: 100000
-      buffer_init_steps: 2000
-      steps_per_update: 8
-      learning_rate: 3.0e-4
+      buffer_init_steps: 1000
+      learning_rate: 1.0e-3
+      init_entcoef: 0.01
+      n_step_return: 5            # carries the sparse success reward back 5 decisions a step
+      steps_per_update: 12        # decisions per gradient step
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.99}}
     max_steps: 10000000
+    action_repeat: 3               # each decision held 3 control steps (0.3 s)
 root:
   Sequence:
     children:

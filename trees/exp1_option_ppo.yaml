@@ -21,8 +21,8 @@ brains:
     algorithm: ppo
     observations: [tasks, targets, self]
     hyperparameters:
-      batch_size: 64
-      buffer_size: 512
+      batch_size: 32
+      buffer_size: 128            # decisions: an update every ~4 per copy (32 copies)
       learning_rate: 3.0e-4
       num_epoch: 3
     network_settings: {hidden_units: 64, num_layers: 2}

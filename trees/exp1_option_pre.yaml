@@ -19,9 +19,10 @@ brains:
     observations: [tasks, targets, self]
     hyperparameters:
       batch_size: 64
-      buffer_size: 50000
-      buffer_init_steps: 256
-      steps_per_update: 4
+      buffer_size: 20000
+      buffer_init_steps: 64       # counted in decisions: a few per episode
+      steps_per_update: 0.25      # four gradient steps per decision
+      init_entcoef: 0.1
       learning_rate: 3.0e-4
     network_settings: {hidden_units: 64, num_layers: 2}
     reward_signals: {extrinsic: {gamma: 0.99}}

@@ -1,6 +1,9 @@
 # Experiment 1 of the MDRL-BT paper, model PPO (Table 1): the flat baseline, one learning
 # action node over the whole task (save the victim, put out the fire, catch the criminal in
 # any order). Its goal `complete` holds when every task of the episode is done.
+# On the way the node earns the task file's shaped reward (`reward: task_completed` per
+# task, `item_picked` per item), as a flat agent of the gym env does: the paper's flat
+# baselines learned from such rewards, not from the final success alone.
 mdrlbt: 1
 name: exp1-ppo
 scenario: fire_rescue_1

@@ -1,6 +1,9 @@
 # Experiment 2 of the MDRL-BT paper, model PPO (Table 1): the flat baseline on fire_rescue_2,
 # one learning action node over the whole task: fetch the extinguisher, then save the victim,
 # put out the fire and catch the criminal in the scenario's stage order. Goal `complete`.
+# On the way the node earns the task file's shaped reward (`reward: task_completed` per
+# task, `item_picked` per item), as a flat agent of the gym env does: the paper's flat
+# baselines learned from such rewards, not from the final success alone.
 mdrlbt: 1
 name: exp2-ppo
 scenario: fire_rescue_2

@@ -39,9 +39,10 @@ brains:
     observations: [tasks, targets, self]
     hyperparameters:
       batch_size: 64
-      buffer_size: 50000
-      buffer_init_steps: 256
-      steps_per_update: 2
+      buffer_size: 20000
+      buffer_init_steps: 64       # counted in decisions: a few per episode
+      steps_per_update: 0.25      # four gradient steps per decision
+      init_entcoef: 0.1
       learning_rate: 3.0e-4
     network_settings: {hidden_units: 128, num_layers: 2}
     reward_signals: {extrinsic: {gamma: 0.99}}
@@ -52,9 +53,9 @@ brains:
       batch_size: 32
       buffer_size: 20000
       buffer_init_steps: 64
-      steps_per_update: 1
+      steps_per_update: 0.25
+      init_entcoef: 0.1
       learning_rate: 1.0e-3
-      init_entcoef: 0.5
     network_settings: {hidden_units: 32, num_layers: 1}
     reward_signals: {extrinsic: {gamma: 0.95}}
   fire2_planner:                  # option 3: extinguisher2 or extinguisher3 for fire2
@@ -63,8 +64,9 @@ brains:
     hyperparameters:
       batch_size: 64
       buffer_size: 20000
-      buffer_init_steps: 128
-      steps_per_update: 1
+      buffer_init_steps: 64
+      steps_per_update: 0.25
+      init_entcoef: 0.1
       learning_rate: 3.0e-4
     network_settings: {hidden_units: 64, num_layers: 2}
     reward_signals: {extrinsic: {gamma: 0.99}}

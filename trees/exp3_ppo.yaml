@@ -2,6 +2,9 @@
 # fire_rescue_3, one learning action node over the whole task (victims and fires, then the
 # criminal, then the door; absent objects, extinguisher compatibility and rule penalties
 # included). Goal `complete`. The paper reports no score: it never scored positive.
+# On the way the node earns the task file's shaped reward (`reward: task_completed` per
+# task, `item_picked` per item), as a flat agent of the gym env does: the paper's flat
+# baselines learned from such rewards, not from the final success alone.
 #
 # Observations: as the mixed model's navigator sees the path planner's `waypoint` toward the
 # target its tree chose, this agent sees `waypoints`, the same toward every object (beside
