@@ -26,7 +26,7 @@ brains:
   planner:
     algorithm: sac
     observations: [tasks]
-    hyperparameters: {batch_size: 4, buffer_size: 500}
+    hyperparameters: {batch_size: 4, buffer_size: 500, buffer_init_steps: 0}
     network_settings: {hidden_units: 8, num_layers: 1}
 root:
   LearningSequence:

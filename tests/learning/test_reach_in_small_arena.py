@@ -37,7 +37,7 @@ brains:
     actions: move4
     hyperparameters:
       {{batch_size: 256, buffer_size: 1024, learning_rate: 1.0e-3, num_epoch: 4, beta: 0.01}}
-    network_settings: {{hidden_units: 32, num_layers: 2}}
+    network_settings: {{hidden_units: 32, num_layers: 2, normalize: false}}
 root:
   Learn: {{brain: navigator, goal: reach, target: victim, success_reward: 1.0,
           step_penalty: -0.01}}

@@ -119,8 +119,8 @@ def test_a_sac_brain_kept_near_uniform_hears_of_target_entropy_scale(tmp_path: P
     hints = hints_of_run(
         tmp_path,
         "sac",
-        "{batch_size: 32, buffer_size: 5000, target_entropy_scale: 1.0, "
-        "learning_rate: 1.0e-9, steps_per_update: 10}",
+        "{batch_size: 32, buffer_size: 5000, buffer_init_steps: 0, "
+        "target_entropy_scale: 1.0, learning_rate: 1.0e-9, steps_per_update: 10}",
     )
     assert any(pattern(ENTROPY, "target_entropy_scale").fullmatch(hint) for hint in hints), hints
     assert not any("explained variance" in hint or "approx-KL" in hint for hint in hints)
