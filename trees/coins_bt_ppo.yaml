@@ -17,7 +17,6 @@ brains:
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     reward_signals:
       extrinsic: {gamma: 0.99}
-    max_steps: 2000000
 root:
   Sequence:
     children:

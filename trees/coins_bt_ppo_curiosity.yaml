@@ -19,7 +19,6 @@ brains:
     reward_signals:
       extrinsic: {gamma: 0.99}
       curiosity: {strength: 0.02, gamma: 0.99, encoding_size: 64}
-    max_steps: 2000000
 root:
   Sequence:
     children:

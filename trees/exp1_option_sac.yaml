@@ -16,7 +16,6 @@ brains:
       learning_rate: 3.0e-4
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
-    max_steps: 5000000
   planner:                        # the core option: sees the task state and every object
     algorithm: sac
     observations: [tasks, targets, self]

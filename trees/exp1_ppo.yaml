@@ -18,7 +18,6 @@ brains:
       learning_rate: 3.0e-4
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
-    max_steps: 10000000
 root:
   Learn: {name: rescue, brain: agent, goal: complete, success_reward: 1.0,
           step_penalty: -0.001, wall_penalty: -0.05}

@@ -23,7 +23,6 @@ brains:
       steps_per_update: 12        # decisions per gradient step
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.99}}
-    max_steps: 10000000
     action_repeat: 3               # each decision held 3 control steps (0.3 s)
 root:
   Learn: {name: rescue, brain: agent, goal: complete, success_reward: 1.0,

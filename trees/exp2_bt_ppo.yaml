@@ -18,7 +18,6 @@ brains:
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.99}}
-    max_steps: 30000000
 root:
   Sequence:
     children:

@@ -33,7 +33,6 @@ brains:
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.99}}
-    max_steps: 100000000
   stage_planner:                  # option 1: which victim or fire next
     algorithm: sac
     observations: [tasks, targets, self]

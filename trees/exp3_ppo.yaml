@@ -27,7 +27,6 @@ brains:
       num_epoch: 3
     network_settings: {hidden_units: 256, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.995}}
-    max_steps: 100000000
 root:
   Learn: {name: mission, brain: agent, goal: complete, success_reward: 1.0,
           step_penalty: -0.0005, wall_penalty: -0.05, violation_penalty: -0.1}

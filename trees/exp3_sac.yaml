@@ -30,7 +30,6 @@ brains:
       steps_per_update: 12        # decisions per gradient step
     network_settings: {hidden_units: 256, num_layers: 2, normalize: true}
     reward_signals: {extrinsic: {gamma: 0.995}}
-    max_steps: 100000000
     action_repeat: 3
 root:
   Learn: {name: mission, brain: agent, goal: complete, success_reward: 1.0,
