@@ -9,8 +9,10 @@ Every side trains 32 copies with the same PPO sizes: 8192-step rollouts (256 per
 OpenBLAS thread. Sides:
 
 - mdrlbt: the behavior tree (three ``Learn`` nodes sharing a brain; rays, target, self), as
-  ``mdrlbt train`` runs it (torch's default threads, one per core: it acts with numpy, so
-  torch only runs in the updates, while the physics threads are idle);
+  ``mdrlbt train`` runs it (its learners pin torch to one thread, so that a seed gives the
+  same run anywhere);
+- mdrlbt with discrete SAC: trees/exp1_bt_sac.yaml, the same tree with a SAC brain at the
+  settings that learn the task (no SB3 peer: SB3's SAC is continuous only);
 - SB3 on the gym env: ``make_vec_env("mdrlbt/FireRescue1-v0", n_envs=32)``, what an
   SB3 user writes for a gymnasium task (a ``DummyVecEnv`` of single-copy envs);
 - SB3 on the batched VecEnv: ``mdrlbt.sim.sb3_vec_env.WorldVecEnv``, all 32 copies on one
@@ -51,6 +53,7 @@ from _common import console, timed  # noqa: E402
 from rich.table import Table  # noqa: E402
 
 TREE = Path(__file__).resolve().parents[1] / "trees" / "exp1_bt_ppo.yaml"
+SAC_TREE = TREE.with_name("exp1_bt_sac.yaml")
 N_ENVS = 32
 ROLLOUT_PER_COPY = 256
 BATCH = 512
@@ -58,16 +61,27 @@ EPOCHS = 3
 GYM_ID = "mdrlbt/FireRescue1-v0"
 
 
-def mdrlbt_round(steps: int, seed: int) -> float:
+def _mdrlbt_round(tree: Path, steps: int, seed: int) -> float:
     from mdrlbt.training import train
 
     with tempfile.TemporaryDirectory() as run_dir:
         run = lambda: train(  # noqa: E731
-            TREE, steps, Path(run_dir) / "run", seed=seed, n_envs=N_ENVS,
+            tree, steps, Path(run_dir) / "run", seed=seed, n_envs=N_ENVS,
             checkpoint_every=10 * steps, log_every=10 * steps,
         )  # fmt: skip
         result, seconds = timed(run)
     return result.steps / seconds
+
+
+def mdrlbt_round(steps: int, seed: int) -> float:
+    return _mdrlbt_round(TREE, steps, seed)
+
+
+def mdrlbt_sac_round(steps: int, seed: int) -> float:
+    """The BT_sac tree at its own settings (discrete SAC, n-step 5, action repeat 3): the
+    update-to-data ratio that learns fire_rescue_1 (README, Defaults). SB3 has no discrete
+    SAC, so this row has no peer; the floor beside it bounds it."""
+    return _mdrlbt_round(SAC_TREE, steps, seed)
 
 
 def _sb3_round(make_env: Callable[[int], object], steps: int, seed: int) -> float:
@@ -148,9 +162,9 @@ class Side:
 
 
 def sides() -> list[Side]:
-    cores = torch.get_num_threads()
     return [
-        Side(f"mdrlbt train (BT_ppo tree), {cores} torch threads", "mdrlbt", mdrlbt_round, cores),
+        Side("mdrlbt train (BT_ppo tree), 1 torch thread", "mdrlbt", mdrlbt_round, 1),
+        Side("mdrlbt train (BT_sac tree), 1 torch thread", "mdrlbt_sac", mdrlbt_sac_round, 1),
         *(
             Side(
                 f"SB3 PPO, {label}, {threads} torch thread{'s' * (threads > 1)}",
