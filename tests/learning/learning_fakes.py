@@ -334,3 +334,19 @@ def recording(seed: int = 0) -> Callable[[Brain], Any]:
         )
 
     return learners
+
+
+class ReachedAfter:
+    """A goal that holds from ``seconds`` of copy 0's simulated time on, whatever the actions."""
+
+    def __init__(self, world: FakeWorldBase, seconds: float) -> None:
+        self.world, self.seconds = world, seconds
+
+    def start(self) -> None:
+        return
+
+    def reached(self) -> bool:
+        return bool(self.world.time[0] >= self.seconds)
+
+    def impossible(self) -> bool:
+        return False

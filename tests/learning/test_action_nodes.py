@@ -8,6 +8,7 @@ from learning_fakes import (
     ArrayObserver,
     PointGoal,
     PointWorld,
+    ReachedAfter,
     Spec,
     recording,
     session,
@@ -122,22 +123,6 @@ def test_max_steps_fails_the_node_truncated() -> None:
     assert results[2].succeeded.tolist() == [False]
     learner = run.brains["nav"].learner
     assert learner.column("truncated").tolist() == [False, True]
-
-
-class ReachedAfter:
-    """A goal that holds from ``seconds`` of simulated time on, whatever the actions."""
-
-    def __init__(self, world: PointWorld, seconds: float) -> None:
-        self.world, self.seconds = world, seconds
-
-    def start(self) -> None:
-        return
-
-    def reached(self) -> bool:
-        return bool(self.world.time[0] >= self.seconds)
-
-    def impossible(self) -> bool:
-        return False
 
 
 def run_until_reached_after_two_seconds(tree: Spec, brain=NAVIGATOR):  # noqa: ANN001, ANN201

@@ -12,6 +12,7 @@ from learning_fakes import (
     Fail,
     LineWorld,
     PointWorld,
+    ReachedAfter,
     Spec,
     WalkTo,
     line_observer,
@@ -203,8 +204,6 @@ def test_discounted_reward_mode_discounts_the_time_reward_within_each_child() ->
 
 
 def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_they_came() -> None:
-    from test_step_rewards import ReachedAfter
-
     world = PointWorld(1, seed=4, speed=0.01)
     navigator = settings("ppo", buffer_size=512, batch_size=128)
     planner = settings("ppo", buffer_size=512, batch_size=128, gamma=0.5)

@@ -5,7 +5,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from learning_fakes import ArrayObserver, PointWorld, Spec, recording, session, settings
+from learning_fakes import (
+    ArrayObserver,
+    PointWorld,
+    ReachedAfter,
+    Spec,
+    recording,
+    session,
+    settings,
+)
 
 from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.brain import BrainKind
@@ -13,20 +21,6 @@ from mdrlbt.rl.transitions import ActionSpace
 
 MOVE4 = ActionSpace(True, 4)
 TREES = Path(__file__).resolve().parents[2] / "trees"
-
-
-class ReachedAfter:
-    def __init__(self, world: PointWorld, seconds: float) -> None:
-        self.world, self.seconds = world, seconds
-
-    def start(self) -> None:
-        return
-
-    def reached(self) -> bool:
-        return bool(self.world.time[0] >= self.seconds)
-
-    def impossible(self) -> bool:
-        return False
 
 
 def one_copy(tree: Spec, seconds: float, brain=None, reward_defaults=None):  # noqa: ANN001, ANN201
