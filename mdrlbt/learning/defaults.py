@@ -35,6 +35,7 @@ SAC_ACTION_REPEAT = 3
 SAC_N_STEP = 5
 SAC_STEPS_PER_UPDATE = 6.0
 PLANNER_DECISIONS_PER_COPY = 4
+PLANNER_MINIBATCHES = 4
 PLANNER_SAC_STEPS_PER_UPDATE = 0.25
 
 SAC_ACTION_HYPERPARAMETERS: dict[str, Any] = {
@@ -58,19 +59,12 @@ def _hyperparameters(settings: BrainSettings, kind: BrainKind, n_envs: int) -> d
         return dict(
             SAC_ACTION_HYPERPARAMETERS if kind is BrainKind.ACTION else SAC_OPTION_HYPERPARAMETERS
         )
-    if kind is BrainKind.ACTION:
-        buffer_size = PPO_STEPS_PER_COPY * n_envs
-    else:
-        buffer_size = PLANNER_DECISIONS_PER_COPY * n_envs
+    action = kind is BrainKind.ACTION
+    per_copy = PPO_STEPS_PER_COPY if action else PLANNER_DECISIONS_PER_COPY
     given = settings.hyperparameters.get("buffer_size")
-    if isinstance(given, int) and given > 0:
-        buffer_size = given
-    return {
-        "buffer_size": buffer_size,
-        "batch_size": max(buffer_size // PPO_MINIBATCHES, 1)
-        if kind is BrainKind.ACTION
-        else max(buffer_size // 4, 1),
-    }
+    buffer_size = given if isinstance(given, int) and given > 0 else per_copy * n_envs
+    minibatches = PPO_MINIBATCHES if action else PLANNER_MINIBATCHES
+    return {"buffer_size": buffer_size, "batch_size": max(buffer_size // minibatches, 1)}
 
 
 def with_defaults(settings: BrainSettings, kind: BrainKind, n_envs: int) -> BrainSettings:
