@@ -40,7 +40,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-# as the mdrlbt commands do (mdrlbt/commands/__init__.py): numpy's OpenBLAS threads spin
+# as the mdrlbt commands do (mdrlbt/cli/blas_threads.py): numpy's OpenBLAS threads spin
 # against MuJoCo's on two cores; set before numpy loads, for every side alike
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 

@@ -1,6 +1,7 @@
 """Output paths checked before a command starts its work, so that an evaluation of an hour
-does not end in "No such file or directory". The one home of the rule: ``cli_files`` turns
-these errors into usage errors, the simulation commands into one line each.
+does not end in "No such file or directory". The one home of the rule:
+``mdrlbt.cli.output_files`` turns these errors into usage errors, the simulation commands
+into one line each.
 
 Imports only the standard library: ``show``, ``convert`` and ``schema`` use it too.
 """

@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from mdrlbt import cli
+from mdrlbt.cli import tree_commands
 from mdrlbt.dsl.convert import write_document
 from mdrlbt.dsl.loader import load_document
 
@@ -156,7 +157,7 @@ def test_unexpected_error_is_one_line_without_debug(
     def broken(path: str) -> list[object]:
         raise RuntimeError("disk on fire\nsecond line")
 
-    monkeypatch.setattr(cli, "_file_diagnostics", broken)
+    monkeypatch.setattr(tree_commands, "_file_diagnostics", broken)
     with pytest.raises(SystemExit) as stopped:
         cli.main(["validate", "x.yaml"])
     assert stopped.value.code == 1

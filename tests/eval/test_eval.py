@@ -10,7 +10,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from mdrlbt.cli_sim import register
+from mdrlbt.cli.eval_render import register
 from mdrlbt.evaluate import evaluate, prepare
 
 TREES = Path(__file__).resolve().parents[2] / "trees"

@@ -340,11 +340,12 @@ def test_ctrl_c_outside_a_command_loop_exits_130(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from mdrlbt import cli
+    from mdrlbt.cli import program
 
-    def interrupted() -> None:  # Ctrl-C while the commands load
+    def interrupted(**_: object) -> None:  # Ctrl-C before a command runs
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "_register_command_modules", interrupted)
+    monkeypatch.setattr(program, "app", interrupted)
     with pytest.raises(SystemExit) as stopped:
         cli.main(["validate", "x.yaml"])
     assert stopped.value.code == 130

@@ -10,7 +10,7 @@ import pytest
 import torch
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-from mdrlbt.commands.train import ProgressView
+from mdrlbt.cli.train import ProgressView
 from mdrlbt.training import Progress, train
 from mdrlbt.training.trainer import BrainProgress
 

@@ -10,9 +10,9 @@ import torch
 import typer
 from typer.testing import CliRunner
 
-from mdrlbt.cli_sim import register as register_eval
-from mdrlbt.commands.plot import register as register_plot
-from mdrlbt.commands.train import register as register_train
+from mdrlbt.cli.eval_render import register as register_eval
+from mdrlbt.cli.plot import register as register_plot
+from mdrlbt.cli.train import register as register_train
 from mdrlbt.learning.checkpoints import read_checkpoint
 
 TREE = """\

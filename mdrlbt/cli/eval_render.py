@@ -11,29 +11,19 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any, NoReturn
+from typing import Annotated, Any
 
 import typer
 
-from mdrlbt import exit_codes
-from mdrlbt.cli_limits import SEED_MAX
+from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.limits import SEED_MAX
+from mdrlbt.cli.messages import exit_invalid, refuse
 
 TREE_OR_RUN_HELP = (
     "A tree file, a training run directory, or one of a run's checkpoint files "
     "(RUN/checkpoints/step_*.pt)."
 )
 CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
-
-
-def _invalid(diagnostics: list) -> NoReturn:
-    for diagnostic in diagnostics:
-        typer.echo(str(diagnostic), err=True)
-    raise typer.Exit(exit_codes.INVALID)
-
-
-def _refuse(command: str, message: str) -> NoReturn:
-    typer.echo(f"mdrlbt {command}: {message}", err=True)
-    raise typer.Exit(exit_codes.INVALID)
 
 
 def _target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path | None]:
@@ -43,9 +33,9 @@ def _target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path
     if tree.suffix == ".pt" and tree.is_file():
         run = tree.parent.parent
         if checkpoint is not None:
-            _refuse(command, f"{tree} is a checkpoint already; leave out --checkpoint")
+            refuse(command, f"{tree} is a checkpoint already; leave out --checkpoint")
         if tree.parent.name != "checkpoints" or not (run / CONFIG_FILE).is_file():
-            _refuse(
+            refuse(
                 command,
                 f"{tree} is a checkpoint outside its run directory; give the run it belongs "
                 f"to: mdrlbt {command} RUN --checkpoint {tree}",
@@ -54,11 +44,11 @@ def _target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path
     if checkpoint is None:
         return str(tree), None
     if not tree.is_dir():
-        _refuse(command, f"--checkpoint needs a run directory, and {tree} is not one")
+        refuse(command, f"--checkpoint needs a run directory, and {tree} is not one")
     try:
         return str(tree), choose_checkpoint(tree, checkpoint)
     except RunDirError as error:
-        _refuse(command, str(error))
+        refuse(command, str(error))
 
 
 def _check_output(command: str, path: Path | None, option: str) -> None:
@@ -69,7 +59,7 @@ def _check_output(command: str, path: Path | None, option: str) -> None:
     try:
         check_output_file(path, option)
     except OutputPathError as error:
-        _refuse(command, str(error))
+        refuse(command, str(error))
 
 
 def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], None]:
@@ -124,9 +114,9 @@ def eval_command(
     try:
         run = prepare(path, copies, seed, deterministic=not stochastic, checkpoint=chosen)
     except DiagnosticError as error:
-        _invalid(error.diagnostics)
+        exit_invalid(error.diagnostics)
     except (CheckpointError, RunDirError) as error:
-        _refuse("eval", str(error))
+        refuse("eval", str(error))
     progress = Progress(
         "[progress.description]{task.description}",
         BarColumn(),
@@ -169,9 +159,9 @@ def render_command(
     try:
         trace, renderer = render_episode(path, out, seed, chosen)
     except DiagnosticError as error:
-        _invalid(error.diagnostics)
+        exit_invalid(error.diagnostics)
     except (CheckpointError, RunDirError) as error:
-        _refuse("render", str(error))
+        refuse("render", str(error))
     typer.echo(
         f"{out}: {len(trace.times)} frames, {trace.times[-1]:.1f} s, score {trace.score:.1f} "
         f"({renderer})"

@@ -15,6 +15,8 @@ from typing import Annotated
 import typer
 
 from mdrlbt import exit_codes
+from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.messages import exit_invalid, refuse
 
 
 def experiment_command(
@@ -60,8 +62,7 @@ def experiment_command(
     try:
         check_output_dir(out, "--out")
     except OutputPathError as error:
-        typer.echo(f"mdrlbt experiment: {error}", err=True)
-        raise typer.Exit(exit_codes.INVALID) from None
+        refuse("experiment", str(error))
     try:
         loaded = load_table(table)
         options = RunOptions(out, budget_scale, episodes, tuple(only or ()))
@@ -69,9 +70,7 @@ def experiment_command(
             loaded, options, lambda line: errors.print(line, markup=False, highlight=False)
         )
     except DiagnosticError as error:
-        for diagnostic in error.diagnostics:
-            typer.echo(str(diagnostic), err=True)
-        raise typer.Exit(exit_codes.INVALID) from None
+        exit_invalid(error.diagnostics)
     except (ExperimentInterrupted, KeyboardInterrupt) as error:
         typer.echo(str(error) or "interrupted; run the same command again to resume", err=True)
         raise typer.Exit(exit_codes.INTERRUPTED) from None

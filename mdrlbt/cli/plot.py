@@ -7,7 +7,8 @@ from typing import Annotated
 
 import typer
 
-from mdrlbt import exit_codes
+from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.messages import refuse
 
 
 def plot_command(
@@ -22,8 +23,7 @@ def plot_command(
         check_output_file(out, "--out")
         curves = [read_curves(run) for run in runs]
     except (MetricsError, OutputPathError) as error:
-        typer.echo(f"mdrlbt plot: {error}", err=True)
-        raise typer.Exit(exit_codes.INVALID) from None
+        refuse("plot", str(error))
     plot_curves(curves, out)
     typer.echo(f"{out}: curves of {', '.join(c.label for c in curves)}")
 

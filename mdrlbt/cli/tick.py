@@ -9,10 +9,16 @@ training) ends the run with a diagnostic at the node that raised it.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from pathlib import Path
 from types import TracebackType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
+import typer
+
+from mdrlbt import exit_codes
+from mdrlbt.cli.messages import exit_invalid, print_diagnostics
 from mdrlbt.dsl.diagnostics import Diagnostic
 
 if TYPE_CHECKING:
@@ -149,3 +155,72 @@ def run_ticks(
             return records, _error_diagnostic(doc, tree, failed, error)
         records.append(TickRecord(index, clock.now, status.name))
     return records, None
+
+
+def _blackboard_entries(entries: list[str]) -> dict[str, object]:
+    from mdrlbt.dsl.scalars import construct, resolve_plain
+
+    values: dict[str, object] = {}
+    for entry in entries:
+        key, sep, text = entry.partition("=")
+        if not sep or not key:
+            raise typer.BadParameter(f"'{entry}' is not key=value", param_hint="--blackboard")
+        values[key] = construct(resolve_plain(text), text)
+    return values
+
+
+def tick_command(
+    file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.")],
+    ticks: Annotated[int, typer.Option("--ticks", min=1, help="How many ticks.")] = 1,
+    period_ms: Annotated[
+        float,
+        typer.Option("--period-ms", min=0.0, help="Simulated milliseconds between two ticks."),
+    ] = 100.0,
+    blackboard: Annotated[
+        list[str] | None,
+        typer.Option("--blackboard", "-b", help="Initial entry key=value (YAML scalar rules)."),
+    ] = None,
+    as_json: Annotated[
+        bool, typer.Option("--json", help="Print {ticks: [...], diagnostics: [...]}.")
+    ] = False,
+) -> None:
+    """Tick the main tree against a simulated clock; print the root's status after each tick.
+
+    The clock starts at 0 s and moves --period-ms after each tick, so Sleep, Delay and
+    Timeout run the same way every time. A runtime error stops the run with exit code 2."""
+    from mdrlbt.bt.blackboard import Blackboard
+
+    entries = _blackboard_entries(blackboard or [])
+    doc, blueprint, diagnostics = prepare_ticks(str(file))
+    if doc is None or blueprint is None:
+        if as_json:
+            typer.echo(json.dumps(_tick_report([], diagnostics), indent=2))
+            raise typer.Exit(exit_codes.INVALID)
+        exit_invalid(diagnostics)
+    if not as_json:
+        print_diagnostics(diagnostics)  # warnings, before a tick that may not return
+    board = Blackboard()
+    for key, value in entries.items():
+        board.set(key, value)
+    records, problem = run_ticks(doc, blueprint, board, ticks, period_ms)
+    if as_json:
+        found = diagnostics if problem is None else [*diagnostics, problem]
+        typer.echo(json.dumps(_tick_report(records, found), indent=2))
+    else:
+        for record in records:
+            typer.echo(str(record))
+        if problem is not None:
+            print_diagnostics([problem])
+    if problem is not None:
+        raise typer.Exit(exit_codes.INVALID)
+
+
+def _tick_report(records: list, diagnostics: list[Diagnostic]) -> dict[str, object]:
+    return {
+        "ticks": [record.as_json() for record in records],
+        "diagnostics": [d.as_json() for d in diagnostics],
+    }
+
+
+def register(app: typer.Typer) -> None:
+    app.command("tick")(tick_command)

@@ -20,7 +20,9 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 import typer
 
 from mdrlbt import exit_codes
-from mdrlbt.cli_limits import SEED_MAX
+from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.limits import SEED_MAX
+from mdrlbt.cli.messages import exit_invalid, refuse
 
 if TYPE_CHECKING:
     from rich.progress import Progress as RichProgress
@@ -35,8 +37,7 @@ RUNS_DIR = Path("runs")
 
 
 def _fail(message: str, code: int = exit_codes.INVALID) -> NoReturn:
-    typer.echo(f"mdrlbt train: {message}", err=True)
-    raise typer.Exit(code)
+    refuse("train", message, code)
 
 
 def _number(value: float, digits: int = 2) -> str:
@@ -213,9 +214,7 @@ def train_command(
             warn_budget=not quick and not resume and steps is not None,
         )
     except DiagnosticError as error:
-        for diagnostic in error.diagnostics:
-            typer.echo(str(diagnostic), err=True)
-        raise typer.Exit(exit_codes.INVALID) from None
+        exit_invalid(error.diagnostics)
     except (RunDirError, CheckpointError) as error:
         _fail(str(error))
     except TrainingDiverged as error:
