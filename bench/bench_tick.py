@@ -27,8 +27,8 @@ import py_trees
 from mdrlbt.bt import ActionNode, ConditionNode, Status
 from mdrlbt.bt.registry import Category, NodeType, PortSpec
 from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS
-from mdrlbt.bt.testing import document, node, scripted_registry
 from mdrlbt.compiler import compile_tree
+from mdrlbt.testing import document, node, scripted_registry
 
 PATTERNS = {
     "c1": "S,F",

@@ -22,7 +22,7 @@ MAX_ATTRIBUTE_TEXT = 40
 def learning_kinds() -> frozenset[str]:
     """Kinds the registry marks as learning nodes (the known three if it cannot load)."""
     try:
-        from mdrlbt.bt.registry import default_registry
+        from mdrlbt.node_kinds import default_registry
 
         return frozenset(t.name for t in default_registry() if t.learning) | LEARNING_KINDS
     except ImportError:

@@ -257,9 +257,9 @@ def load_plain_tree(path: str) -> tuple[Any, Any]:
     """The document and compiled blueprint of a tree of normal nodes; ``DiagnosticError``
     for any problem with the file, its scenario or its scenario names (checked without
     building the world: ``tree_checks.scenario_checks``)."""
-    from mdrlbt.bt.registry import default_registry
     from mdrlbt.compiler import compile_tree
     from mdrlbt.dsl.loader import has_errors, read_document
+    from mdrlbt.node_kinds import default_registry
     from mdrlbt.sim.scenario_catalog import scenario_names
     from mdrlbt.sim.tree_checks import missing_scenario, scenario_checks
 

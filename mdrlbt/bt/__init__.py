@@ -1,4 +1,7 @@
-"""The behavior-tree runtime: BehaviorTree.CPP v4 semantics, ticked with plain method calls.
+"""The behavior-tree runtime, the ground floor: BehaviorTree.CPP v4 semantics, ticked with
+plain method calls. It owns the statuses, the node base classes, the standard controls,
+decorators and leaves, the blackboard, ports, the script language, the tree and its clock,
+and the registry of node kinds; it imports nothing else of mdrlbt.
 
 Public names for node authors::
 
@@ -6,8 +9,8 @@ Public names for node authors::
                            DecoratorNode, TreeNode, Status, SUCCESS, FAILURE, RUNNING,
                            SKIPPED, IDLE, Blackboard, Entry, Tree, ManualClock, TickError)
 
-See :mod:`mdrlbt.bt.node` for how to write a leaf, :mod:`mdrlbt.bt.blackboard` for scoping
-and :mod:`mdrlbt.compiler` for building trees from documents.
+See :mod:`mdrlbt.bt.node` for how to write a leaf and :mod:`mdrlbt.bt.blackboard` for
+scoping; the compiler builds trees from documents.
 """
 
 from mdrlbt.bt.blackboard import UNSET, Blackboard, Entry

@@ -21,7 +21,6 @@ from mdrlbt.bt import (
     timing,
 )
 from mdrlbt.bt.registry import (
-    _DEFAULT,
     Category,
     Direction,
     NodeType,
@@ -277,6 +276,3 @@ BUILTIN_TYPES: tuple[NodeType, ...] = (
 def register_builtins(registry: Registry) -> None:
     for node_type in BUILTIN_TYPES:
         registry.add(node_type, replace=True)
-
-
-register_builtins(_DEFAULT)

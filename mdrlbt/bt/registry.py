@@ -1,11 +1,14 @@
 """Node types by name: what the compiler may build, with typed ports checked at compile time.
 
-Declaring a node type imports nothing heavy, so ``validate`` and ``show`` stay fast: a
-learning or scenario node type is declared here by name and ports; the code that runs it
-(torch, mujoco) is imported only when a tree is built for training or evaluation.
+Declaring a node type imports nothing heavy, so ``validate`` and ``show`` stay fast: a node
+type is a name and ports, and the code that runs it (torch, mujoco) may load only when a
+tree is built, through a zero-argument ``factory``.
 
-Custom nodes register with the ``register_node`` decorator, or from another package through
-the ``mdrlbt.nodes`` entry-point group (an entry point names a module; importing it registers).
+This module holds the registry every tree is compiled against (``shared_registry()``),
+starting with BehaviorTree.CPP's built-in kinds. Custom nodes join it with the
+``register_node`` decorator, or from another package through the ``mdrlbt.nodes``
+entry-point group (an entry point names a module; importing it registers); the layers above
+the runtime add their own kinds to it in one place, their node-kinds module.
 """
 
 from __future__ import annotations
@@ -14,7 +17,6 @@ import difflib
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from enum import StrEnum
-from importlib.metadata import entry_points
 from typing import Any
 
 ENTRY_POINT_GROUP = "mdrlbt.nodes"
@@ -92,7 +94,7 @@ class NodeType:
 
 @dataclass
 class Registry:
-    """Node types by name. ``default_registry()`` holds the built-in and installed ones."""
+    """Node types by name."""
 
     types: dict[str, NodeType] = field(default_factory=dict)
 
@@ -121,14 +123,19 @@ class Registry:
         return Registry(dict(self.types))
 
 
-_DEFAULT = Registry()
-# Modules that declare node types (names and ports only: they import no torch or mujoco).
-_DECLARING_MODULES = (
-    "mdrlbt.bt.builtin_types",
-    "mdrlbt.learning.node_types",
-    "mdrlbt.sim.node_types",
-)
-_loaded_plugins = False
+_SHARED = Registry()
+_builtins_added = False
+
+
+def shared_registry() -> Registry:
+    """The registry ``register_node`` adds to, with BehaviorTree.CPP's built-in kinds."""
+    global _builtins_added
+    if not _builtins_added:
+        _builtins_added = True
+        from mdrlbt.bt.builtin_types import register_builtins
+
+        register_builtins(_SHARED)
+    return _SHARED
 
 
 def register_node(
@@ -149,7 +156,7 @@ def register_node(
     """
 
     def decorate(cls: type) -> type:
-        (registry or _DEFAULT).add(
+        (registry or _SHARED).add(
             NodeType(
                 name=name or cls.__name__,
                 category=category,
@@ -164,23 +171,3 @@ def register_node(
         return cls
 
     return decorate
-
-
-def default_registry() -> Registry:
-    """The built-in node types plus every installed ``mdrlbt.nodes`` entry point."""
-    global _loaded_plugins
-    import importlib
-
-    for module in _DECLARING_MODULES:
-        try:
-            importlib.import_module(module)
-        except ModuleNotFoundError as error:
-            # A layer not written yet declares nothing; a broken import inside it still fails.
-            if error.name != module:
-                raise
-
-    if not _loaded_plugins:
-        _loaded_plugins = True
-        for entry in entry_points(group=ENTRY_POINT_GROUP):
-            entry.load()
-    return _DEFAULT

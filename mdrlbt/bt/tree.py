@@ -1,6 +1,6 @@
 """A tree instance: the root node, its blackboard, the scenario's context and a clock.
 
-``Blueprint.instantiate()`` (``mdrlbt.compiler``) builds these; every node reaches its tree
+The compiled blueprint's ``instantiate()`` builds these; every node reaches its tree
 as ``node.tree``. ``clock`` is a zero-argument callable returning seconds; Timeout, Delay and
 Sleep read it. The default is ``time.monotonic`` (wall time, as BehaviorTree.CPP); a
 scenario passes its simulated time, tests and ``mdrlbt tick --period-ms`` pass a

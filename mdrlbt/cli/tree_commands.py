@@ -153,8 +153,8 @@ def schema(
     out: Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")] = None,
 ) -> None:
     """Print the JSON Schema (draft 2020-12) of the YAML tree format for editors."""
-    from mdrlbt.bt.registry import default_registry
     from mdrlbt.dsl.schema import tree_schema
+    from mdrlbt.node_kinds import default_registry
 
     if out is not None:
         check_output(out, "-o")

@@ -15,7 +15,7 @@ checks and builds without RecursionError (ticking it raises Python's recursion l
 
 from __future__ import annotations
 
-from mdrlbt.bt.registry import Registry, default_registry
+from mdrlbt.bt.registry import Registry
 from mdrlbt.compiler.blueprint import Blueprint
 from mdrlbt.compiler.brain_checks import check_brains, check_learning_constants
 from mdrlbt.compiler.build import build_blueprint
@@ -30,6 +30,7 @@ from mdrlbt.compiler.subtree_checks import (
 )
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, Severity
 from mdrlbt.dsl.model import TreeDocument
+from mdrlbt.node_kinds import default_registry
 
 __all__ = ["Blueprint", "check", "compile_tree"]
 

@@ -43,7 +43,8 @@ def decorator_kinds(doc: TreeDocument) -> frozenset[str]:
     """Kinds written with ``child:``: BT.CPP's decorators, the registry's, the file's own."""
     kinds = set(BTCPP_DECORATORS)
     try:
-        from mdrlbt.bt.registry import Category, default_registry
+        from mdrlbt.bt.registry import Category
+        from mdrlbt.node_kinds import default_registry
 
         kinds.update(t.name for t in default_registry() if t.category == Category.DECORATOR)
     except ImportError:

@@ -148,8 +148,8 @@ def _cycle_from(start: str, rows: dict) -> list[str] | None:
 def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
     """Each tree file exists and parses; its learning nodes have a budget; ``init_from``
     names one of its brains and a row that trains."""
-    from mdrlbt.bt.registry import default_registry
     from mdrlbt.dsl.loader import has_errors, read_document
+    from mdrlbt.node_kinds import default_registry
 
     registry = default_registry()
     rows = {row.id: row for row in loaded.table.rows}

@@ -12,7 +12,7 @@ Until training attaches a brain, they compile to stand-ins that refuse to tick
 
 from __future__ import annotations
 
-from mdrlbt.bt.registry import _DEFAULT, Category, NodeType, PortSpec
+from mdrlbt.bt.registry import Category, NodeType, PortSpec
 from mdrlbt.bt.unavailable import UnavailableLearningAction, UnavailableLearningComposite
 
 LEARNING_MODES = ("step", "order")
@@ -130,6 +130,3 @@ LEARNING_FALLBACK = _composite(
     "LearningFallback", "Learning composite node: learns which child to try first."
 )
 LEARNING_TYPES = (LEARN, LEARNING_SEQUENCE, LEARNING_FALLBACK)
-
-for _node_type in LEARNING_TYPES:
-    _DEFAULT.add(_node_type, replace=True)

@@ -8,7 +8,7 @@ are the keys of the scenario's task.yaml; nodes resolve them to indices when bui
 
 from __future__ import annotations
 
-from mdrlbt.bt.registry import _DEFAULT, Category, Direction, NodeType, PortSpec
+from mdrlbt.bt.registry import Category, Direction, NodeType, PortSpec
 
 _IMPLEMENTATIONS = "mdrlbt.sim.nodes"
 
@@ -100,7 +100,3 @@ SCENARIO_NODE_TYPES = (
         "held, or an item a pending task needs); Failure when there is none.",
     ),
 )
-
-for _node_type in SCENARIO_NODE_TYPES:
-    if _node_type.name not in _DEFAULT:
-        _DEFAULT.add(_node_type)

@@ -12,10 +12,11 @@ from collections.abc import Iterator
 
 from pydantic import ValidationError
 
-from mdrlbt.bt.registry import Category, default_registry
+from mdrlbt.bt.registry import Category
 from mdrlbt.compiler.memory_checks import BrainShape
 from mdrlbt.dsl.diagnostics import Diagnostic
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
+from mdrlbt.node_kinds import default_registry
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
 from mdrlbt.sim.scenario_catalog import ACTION_SHAPES, scenario_names, task_group_sizes

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.bt.registry import Registry, default_registry
+from mdrlbt.bt.registry import Registry
 from mdrlbt.compiler import Blueprint, compile_tree
 from mdrlbt.compiler.memory_checks import BrainShape, memory_problems
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
@@ -25,6 +25,7 @@ from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
+from mdrlbt.node_kinds import default_registry
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.tree_checks import NAVIGATING_KINDS
 from mdrlbt.training.sim_binding import (

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from mdrlbt.bt.testing import document, node, run_ticks
+from mdrlbt.testing import document, node, run_ticks
 
 
 def leaf(name: str, statuses: str, **attrs: str):  # noqa: ANN201

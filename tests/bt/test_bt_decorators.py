@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS
-from mdrlbt.bt.testing import Recorder, document, node, run_ticks, scripted_registry
 from mdrlbt.compiler import compile_tree
+from mdrlbt.testing import Recorder, document, node, run_ticks, scripted_registry
 
 
 def leaf(name: str, statuses: str, **attrs: str):  # noqa: ANN201

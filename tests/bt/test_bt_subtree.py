@@ -9,8 +9,8 @@ import pytest
 
 from mdrlbt.bt.errors import TickError
 from mdrlbt.bt.status import FAILURE, SUCCESS
-from mdrlbt.bt.testing import Recorder, document, node, scripted_registry
 from mdrlbt.compiler import check, compile_tree
+from mdrlbt.testing import Recorder, document, node, scripted_registry
 
 
 def tick_main(main, **trees):  # noqa: ANN001, ANN201

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from mdrlbt.bt.testing import run_xml
+from mdrlbt.testing import run_xml
 
 
 def xml(body: str) -> str:

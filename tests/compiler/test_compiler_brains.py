@@ -8,8 +8,8 @@ import re
 import pytest
 
 from mdrlbt.bt.errors import TickError
-from mdrlbt.bt.testing import document, node
 from mdrlbt.compiler import check, compile_tree
+from mdrlbt.testing import document, node
 
 NAV = {"algorithm": "ppo", "actions": "move4"}
 PLAN = {"algorithm": "sac"}

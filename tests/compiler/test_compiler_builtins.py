@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from mdrlbt.bt.registry import default_registry
-from mdrlbt.bt.testing import document, node
 from mdrlbt.compiler import check
+from mdrlbt.node_kinds import default_registry
+from mdrlbt.testing import document, node
 
 BTCPP_FACTORY_NODES = [
     "Fallback",

@@ -1,6 +1,6 @@
 """Compiler diagnostics, each pinned to its text and position (file:line:col).
 
-Documents come from ``mdrlbt.bt.testing.document``: node k (pre-order) is on line k + 1,
+Documents come from ``mdrlbt.testing.document``: node k (pre-order) is on line k + 1,
 attributes follow ``<Kind`` on their node's line, an attribute's column is where its value
 starts."""
 
@@ -10,9 +10,9 @@ import re
 
 import pytest
 
-from mdrlbt.bt.testing import document, node, scripted_registry
 from mdrlbt.compiler import check, compile_tree
 from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.testing import document, node, scripted_registry
 
 OK = node("AlwaysSuccess")
 

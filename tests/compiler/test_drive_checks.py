@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.registry import PortSpec, Registry, register_node
-from mdrlbt.bt.testing import document, node, scripted_registry
 from mdrlbt.compiler import check
+from mdrlbt.testing import document, node, scripted_registry
 
 OK = node("AlwaysSuccess")
 

@@ -6,10 +6,10 @@ from typing import Any
 
 import pytest
 
-from mdrlbt.bt.registry import default_registry
 from mdrlbt.dsl.schema import tree_schema
 from mdrlbt.dsl.source import SourceText
 from mdrlbt.dsl.xml_loader import load_xml
+from mdrlbt.node_kinds import default_registry
 
 TREE = '<BehaviorTree ID="main"><AlwaysSuccess/></BehaviorTree>'
 

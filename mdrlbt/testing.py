@@ -1,5 +1,6 @@
-"""Tools for tests of trees: build documents in code, and a scripted leaf that returns a
-given sequence of statuses and records every tick and halt.
+"""Tools the tests and the benchmarks share: build tree documents in code, and a scripted
+leaf that returns a given sequence of statuses and records every tick and halt. It sits
+above the compiler (it compiles the trees it builds).
 
     doc = document(node("Sequence", node("Scripted", name="a", statuses="R,S"), ...))
     tree = compile_tree(doc, scripted_registry()).instantiate(context=Recorder())
@@ -15,10 +16,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mdrlbt.bt.node import ActionNode
-from mdrlbt.bt.registry import Category, NodeType, PortSpec, Registry, default_registry
+from mdrlbt.bt.registry import Category, NodeType, PortSpec, Registry
 from mdrlbt.bt.status import FAILURE, RUNNING, SKIPPED, SUCCESS, Status
 from mdrlbt.dsl.diagnostics import SourcePos
 from mdrlbt.dsl.model import Attribute, BrainDoc, NodeDoc, TreeDocument
+from mdrlbt.node_kinds import default_registry
 
 TEST_FILE = "tree.xml"
 _LETTERS = {"S": SUCCESS, "F": FAILURE, "R": RUNNING, "K": SKIPPED}
