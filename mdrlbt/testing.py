@@ -86,9 +86,7 @@ def node(kind: str, *children: NodeDoc, **attrs: Any) -> NodeDoc:
 
 def _place(root: NodeDoc, first_line: int) -> int:
     line = first_line
-    stack = [root]
-    while stack:
-        current = stack.pop()
+    for current in root.walk():
         current.pos = SourcePos(TEST_FILE, line, 1)
         column = 2 + len(current.kind)
         for name, attribute in current.attrs.items():
@@ -96,7 +94,6 @@ def _place(root: NodeDoc, first_line: int) -> int:
             attribute.pos = SourcePos(TEST_FILE, line, value_column)
             column = value_column + len(attribute.value) + 1
         line += 1
-        stack.extend(reversed(current.children))
     return line
 
 

@@ -113,6 +113,10 @@ class Registry:
         hits = difflib.get_close_matches(name.lower(), list(lowered), n=3, cutoff=0.6)
         return [lowered[h] for h in hits]
 
+    def names_of(self, category: Category) -> list[str]:
+        """The names of the kinds of one category, in registration order."""
+        return [name for name, node_type in self.types.items() if node_type.category is category]
+
     def __contains__(self, name: object) -> bool:
         return name in self.types
 

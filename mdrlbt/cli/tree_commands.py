@@ -110,9 +110,11 @@ def convert(
     """Convert between YAML and BehaviorTree.CPP XML without loss (includes are inlined).
 
     The output never replaces a file the tree was read from unless --in-place is given."""
+    from mdrlbt.bt.registry import Category
     from mdrlbt.dsl.convert import write_document
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.dsl.loader import tree_format
+    from mdrlbt.node_kinds import default_registry
 
     if in_place and out is None:
         out = file
@@ -140,7 +142,8 @@ def convert(
                 param_hint="--to",
             )
     try:
-        text = write_document(doc, target)
+        decorators = default_registry().names_of(Category.DECORATOR)
+        text = write_document(doc, target, decorators)
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     if out is None:
@@ -153,7 +156,7 @@ def schema(
     out: Annotated[Path | None, typer.Option("-o", "--output", help="Output file.")] = None,
 ) -> None:
     """Print the JSON Schema (draft 2020-12) of the YAML tree format for editors."""
-    from mdrlbt.dsl.schema import tree_schema
+    from mdrlbt.compiler.schema import tree_schema
     from mdrlbt.node_kinds import default_registry
 
     if out is not None:

@@ -15,9 +15,10 @@ from pydantic import BaseModel, ValidationError
 
 from mdrlbt.bt.ports import blackboard_key
 from mdrlbt.bt.registry import Category
-from mdrlbt.compiler.context import CheckContext, did_you_mean
+from mdrlbt.compiler.context import CheckContext
 from mdrlbt.dsl.diagnostics import SourcePos
 from mdrlbt.dsl.model import BrainDoc, NodeDoc
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.rl.config import (
     BrainSettings,
     PPOHyperparameters,
@@ -62,7 +63,7 @@ def _report(
             ctx.error(
                 pos,
                 f"brain '{brain.name}': unknown key '{dotted}'",
-                did_you_mean(path[-1], valid, "valid keys"),
+                choices_hint(path[-1], valid, "valid keys", quoted=True),
                 "brain.unknown_key",
             )
         elif item["type"] == "missing":
@@ -107,7 +108,7 @@ class _Use:
 def check_learning_constants(ctx: CheckContext) -> None:
     """Learning nodes read their settings once, when the tree is built: every port but
     ``name`` must hold a value, not a blackboard entry."""
-    for _tree_id, node in ctx.nodes():
+    for node in ctx.doc.walk():
         node_type = ctx.node_type(node.kind)
         if node_type is None or not node_type.learning:
             continue
@@ -135,7 +136,7 @@ def check_brains(ctx: CheckContext) -> None:
                 ctx.error(_key_pos(brain, key), f"brain '{name}': {problem}", fix, "brain.inactive")
 
     first_use: dict[str, _Use] = {}
-    for _tree_id, node in ctx.nodes():
+    for node in ctx.doc.walk():
         node_type = ctx.node_type(node.kind)
         if node_type is None or not node_type.learning or "brain" not in node.attrs:
             continue
@@ -153,7 +154,7 @@ def check_brains(ctx: CheckContext) -> None:
             ctx.error(
                 attribute.pos,
                 f"{node.kind}: unknown brain '{brain_name}'",
-                did_you_mean(brain_name, list(ctx.doc.brains), "brains in this file"),
+                choices_hint(brain_name, list(ctx.doc.brains), "brains in this file", quoted=True),
                 "brain.unknown",
             )
             continue

@@ -105,31 +105,7 @@ class CheckContext:
     def error(self, pos: SourcePos, message: str, hint: str = "", code: str = "") -> None:
         self.diagnostics.append(Diagnostic(pos, message, hint, code))
 
-    def nodes(self) -> list[tuple[str, NodeDoc]]:
-        """Every node of every tree as (tree ID, node), in file order, without recursion."""
-        found: list[tuple[str, NodeDoc]] = []
-        for tree_id, root in self.doc.trees.items():
-            stack = [root]
-            while stack:
-                node = stack.pop()
-                found.append((tree_id, node))
-                stack.extend(reversed(node.children))
-        return found
-
 
 def node_label(node: NodeDoc) -> str:
     name = node.attr("name")
     return node.kind if not name or name == node.kind else f"{node.kind} '{name}'"
-
-
-def did_you_mean(name: str, candidates: list[str], noun: str) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(name, candidates, n=3, cutoff=0.6)
-    if not close:
-        lowered = {c.lower(): c for c in candidates}
-        close = [lowered[c] for c in difflib.get_close_matches(name.lower(), list(lowered))]
-    listing = ", ".join(f"'{c}'" for c in candidates) if candidates else "none"
-    if close:
-        return f"did you mean '{close[0]}'? {noun}: {listing}"
-    return f"{noun}: {listing}"

@@ -35,7 +35,7 @@ def _first_driver(ctx: CheckContext, branch: NodeDoc) -> NodeDoc | None:
 
 
 def check_concurrent_drivers(ctx: CheckContext) -> None:
-    for _, node in ctx.nodes():
+    for node in ctx.doc.walk():
         if node.kind not in CONCURRENT_KINDS:
             continue
         first: NodeDoc | None = None

@@ -74,7 +74,7 @@ def _never_waits(ctx: CheckContext, node: NodeDoc) -> bool:
 
 
 def check_endless_loops(ctx: CheckContext) -> None:
-    for _tree_id, node in ctx.nodes():
+    for node in ctx.doc.walk():
         loop = ENDLESS_LOOPS.get(node.kind)
         if loop is None or len(node.children) != 1:
             continue

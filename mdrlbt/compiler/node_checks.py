@@ -17,9 +17,9 @@ from mdrlbt.compiler.context import (
     CheckContext,
     attribute_offset_pos,
     cached_script,
-    did_you_mean,
 )
 from mdrlbt.dsl.model import NodeDoc
+from mdrlbt.dsl.names import choices_hint
 
 NodeCheck = Callable[[CheckContext, NodeDoc, NodeType], None]
 
@@ -72,7 +72,9 @@ def check_port_names(ctx: CheckContext, node: NodeDoc, node_type: NodeType) -> N
         if is_subtree and not name.startswith("_"):
             continue  # a port remapping of the included tree
         valid = _allowed(node_type)
-        hint = did_you_mean(name, valid, "valid ports") if valid else "it takes no ports"
+        hint = (
+            choices_hint(name, valid, "valid ports", quoted=True) if valid else "it takes no ports"
+        )
         ctx.error(attribute.pos, f"{node.kind}: unknown port '{name}'", hint, "port.unknown")
 
 
@@ -186,7 +188,7 @@ NODE_CHECKS: tuple[NodeCheck, ...] = (
 
 
 def check_nodes(ctx: CheckContext) -> None:
-    for _tree_id, node in ctx.nodes():
+    for node in ctx.doc.walk():
         node_type = check_node_type(ctx, node)
         if node_type is None:
             continue

@@ -3,20 +3,14 @@ tree of the file, and no tree includes itself (directly or through others)."""
 
 from __future__ import annotations
 
-from mdrlbt.compiler.context import CheckContext, did_you_mean
+from mdrlbt.compiler.context import CheckContext
 from mdrlbt.dsl.model import NodeDoc
+from mdrlbt.dsl.names import choices_hint
 
 
 def subtree_references(root: NodeDoc) -> list[NodeDoc]:
     """The SubTree nodes of one tree, in file order (iterative walk)."""
-    found: list[NodeDoc] = []
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        if node.kind == "SubTree" and node.attr("ID") is not None:
-            found.append(node)
-        stack.extend(reversed(node.children))
-    return found
+    return [node for node in root.walk() if node.kind == "SubTree" and node.attr("ID") is not None]
 
 
 def check_main_tree(ctx: CheckContext) -> None:
@@ -25,7 +19,7 @@ def check_main_tree(ctx: CheckContext) -> None:
         ctx.error(
             doc.pos,
             f"no tree named '{doc.main_tree}' to execute",
-            did_you_mean(doc.main_tree, list(doc.trees), "trees in this file"),
+            choices_hint(doc.main_tree, list(doc.trees), "trees in this file", quoted=True),
             "tree.main_missing",
         )
 
@@ -38,7 +32,7 @@ def check_subtree_ids(ctx: CheckContext) -> None:
                 ctx.error(
                     node.attrs["ID"].pos,
                     f"SubTree: no tree with ID '{tree_id}'",
-                    did_you_mean(tree_id, list(ctx.doc.trees), "trees in this file"),
+                    choices_hint(tree_id, list(ctx.doc.trees), "trees in this file", quoted=True),
                     "subtree.unknown",
                 )
 

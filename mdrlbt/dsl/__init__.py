@@ -1,4 +1,10 @@
-"""Tree files: YAML and BehaviorTree.CPP v4 XML, read into one document model, written back."""
+"""Tree files as text, the ground floor beside the runtime: it owns reading YAML and
+BehaviorTree.CPP v4 XML (with a source position for every node, attribute and key) into one
+document model (``TreeDocument``, walked by ``TreeDocument.walk()``), writing it back in
+either format, the diagnostics every layer reports, the one "did you mean" hint
+(``names``), and the safe loader of settings files (``settings_loader``: a scenario's
+task.yaml, an experiment table). It imports nothing else of mdrlbt: what a writer needs
+to know of node kinds, it is given."""
 
 from mdrlbt.dsl.convert import FORMATS, write_document
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, Severity, SourcePos

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection
+
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError
 from mdrlbt.dsl.model import TreeDocument
 from mdrlbt.dsl.xml_brains import BrainWriteError
@@ -11,10 +13,11 @@ from mdrlbt.dsl.yaml_writer import write_yaml
 FORMATS = ("yaml", "xml")
 
 
-def write_document(doc: TreeDocument, fmt: str) -> str:
-    """``doc`` as ``"yaml"`` or ``"xml"`` text; ``DiagnosticError`` if it cannot be written."""
+def write_document(doc: TreeDocument, fmt: str, decorators: Collection[str] = ()) -> str:
+    """``doc`` as ``"yaml"`` or ``"xml"`` text; ``DiagnosticError`` if it cannot be written.
+    ``decorators``: kinds beyond BT.CPP's that YAML writes with ``child:``."""
     if fmt == "yaml":
-        return write_yaml(doc)
+        return write_yaml(doc, decorators)
     if fmt != "xml":
         raise ValueError(f"unknown format {fmt!r}; valid: {', '.join(FORMATS)}")
     try:

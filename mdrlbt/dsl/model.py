@@ -10,6 +10,7 @@ document's identity (``same_document`` compares documents without them).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -88,6 +89,15 @@ class NodeDoc:
         found = self.attrs.get(name)
         return None if found is None else found.value
 
+    def walk(self) -> Iterator[NodeDoc]:
+        """This node and every node below it, in file order (depth first, without recursion,
+        so a tree of any depth walks)."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
+
 
 @dataclass(slots=True)
 class BrainDoc:
@@ -141,12 +151,18 @@ class TreeDocument:
     def root(self) -> NodeDoc:
         return self.trees[self.main_tree]
 
+    def walk(self) -> Iterator[NodeDoc]:
+        """Every node of every tree, in file order: the main tree first, then the others."""
+        for root in self.trees.values():
+            yield from root.walk()
+
 
 def node_identity(node: NodeDoc) -> tuple[Any, ...]:
-    return (
-        node.kind,
-        tuple((k, a.value) for k, a in node.attrs.items()),
-        tuple(node_identity(child) for child in node.children),
+    """Kind, attributes and number of children of every node below ``node``, in file order
+    (which, with the numbers of children, fixes the shape)."""
+    return tuple(
+        (each.kind, tuple((k, a.value) for k, a in each.attrs.items()), len(each.children))
+        for each in node.walk()
     )
 
 

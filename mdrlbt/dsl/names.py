@@ -1,4 +1,5 @@
-"""Names in tree files (node kinds, attributes, tree and brain IDs) and "did you mean" hints."""
+"""Names in tree and settings files (node kinds, attributes, tree and brain IDs, keys) and
+the one "did you mean" hint every diagnostic gives."""
 
 from __future__ import annotations
 
@@ -32,22 +33,31 @@ def unwritable_character(text: str) -> str | None:
     return None if found is None else f"U+{ord(found.group()):04X}"
 
 
-def did_you_mean(word: str, choices: Iterable[str]) -> str:
-    """A hint naming the closest choice, or listing the choices when none is close."""
+def closest(word: str, choices: Iterable[str]) -> str | None:
+    """The choice closest to ``word`` (difflib's ratio of at least 0.6, then the same
+    ignoring case), or ``None`` when none is close."""
     options = list(choices)
     close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
     if not close:
         lowered = {o.lower(): o for o in options}
         hits = difflib.get_close_matches(word.lower(), list(lowered), n=1, cutoff=0.6)
         close = [lowered[h] for h in hits]
-    if close:
-        return f"did you mean '{close[0]}'?"
-    return "valid: " + ", ".join(options) if options else ""
+    return close[0] if close else None
 
 
-def choices_hint(word: str, choices: Iterable[str]) -> str:
-    """``did you mean 'x'? valid: a, b, c`` — the closest choice and all of them."""
-    options = list(choices)
-    listing = "valid: " + ", ".join(options)
-    close = did_you_mean(word, options)
-    return f"{close} {listing}" if close.startswith("did you mean") else listing
+def choices_hint(
+    word: str,
+    choices: Iterable[str],
+    noun: str = "valid",
+    *,
+    quoted: bool = False,
+    sort: bool = False,
+) -> str:
+    """``did you mean 'x'? valid: a, b, c`` — the closest choice and all of them, under
+    ``noun`` (``trees in this file: 'a', 'b'`` when ``quoted``), in the order given or
+    sorted; ``valid: none`` when there are none."""
+    options = sorted(choices) if sort else list(choices)
+    shown = [f"'{option}'" for option in options] if quoted else options
+    listing = f"{noun}: " + (", ".join(shown) if shown else "none")
+    close = closest(word, options)
+    return listing if close is None else f"did you mean '{close}'? {listing}"

@@ -12,13 +12,13 @@
 A mapping becomes a child element named by its key; every other value is an attribute whose
 text is a YAML flow scalar, read with the YAML rules: ``256`` is an int, ``0.0003`` a float,
 ``true`` a bool, ``null`` nothing, ``'256'`` the string "256", ``[a, b]`` a list. A list
-field of ``BrainSettings`` (``observations``) lists its items without brackets. So a brain
-reads back from XML with the very types it had in YAML.
+field of the brain settings (``observations``, ``LIST_KEYS``) lists its items without
+brackets. So a brain reads back from XML with the very types it had in YAML.
 """
 
 from __future__ import annotations
 
-from typing import Any, get_origin
+from typing import Any
 
 from mdrlbt.dsl.diagnostics import Diagnostic, SourcePos
 from mdrlbt.dsl.names import is_name
@@ -26,12 +26,13 @@ from mdrlbt.dsl.scalars import write_text, write_value
 from mdrlbt.dsl.source import SourceText
 from mdrlbt.dsl.xml_reader import XAttr, XElement
 from mdrlbt.dsl.yaml_events import YSeq, build_yaml_tree, plain_value
-from mdrlbt.rl.config import BrainSettings
 
 BRAIN_ID = "ID"
-LIST_FIELDS = frozenset(
-    name for name, info in BrainSettings.model_fields.items() if get_origin(info.annotation) is list
-)
+LIST_KEYS = frozenset({"observations"})
+"""The brain keys whose XML attribute lists its items without brackets
+(``observations="rays, target, self"``): part of the file format, so reading and writing
+agree without the learning settings; a test keeps it equal to the list fields of the
+brain settings."""
 
 
 class BrainWriteError(ValueError):
@@ -61,7 +62,7 @@ def split_settings(
             raise BrainWriteError(f"the key '{key}' cannot be written as an XML name")
         if isinstance(value, dict):
             elements.append((key, value))
-        elif top and key in LIST_FIELDS:
+        elif top and key in LIST_KEYS:
             if not isinstance(value, list):
                 raise BrainWriteError(f"'{key}' must be a list to be written as XML")
             attrs.append((key, ", ".join(_flow(item) for item in value)))
@@ -85,7 +86,7 @@ class BrainReader:
             if top and name == BRAIN_ID:
                 continue
             key_pos[prefix + name] = attr.pos
-            data[name] = self.value(attr, prefix + name, key_pos, top and name in LIST_FIELDS)
+            data[name] = self.value(attr, prefix + name, key_pos, top and name in LIST_KEYS)
         for child in element.children:
             if child.tag in data:
                 self.diagnostics.append(

@@ -39,16 +39,10 @@ BTCPP_DECORATORS = frozenset(
 )
 
 
-def decorator_kinds(doc: TreeDocument) -> frozenset[str]:
-    """Kinds written with ``child:``: BT.CPP's decorators, the registry's, the file's own."""
-    kinds = set(BTCPP_DECORATORS)
-    try:
-        from mdrlbt.bt.registry import Category
-        from mdrlbt.node_kinds import default_registry
-
-        kinds.update(t.name for t in default_registry() if t.category == Category.DECORATOR)
-    except ImportError:
-        pass  # the node-type declarations are not all there yet: BT.CPP's names suffice
+def decorator_kinds(doc: TreeDocument, known: Collection[str] = ()) -> frozenset[str]:
+    """Kinds written with ``child:``: BT.CPP's decorators, the ``known`` ones (the
+    registry's, given by the caller), the file's own."""
+    kinds = set(BTCPP_DECORATORS) | set(known)
     kinds.update(k for k, m in doc.node_models.items() if m.get("category") == "Decorator")
     return frozenset(kinds)
 
@@ -140,8 +134,9 @@ def _write_tree(tree: NodeDoc, column: int, lines: list[str], decorators: Collec
     lines.extend(comment_lines(tree.after_comments, column))
 
 
-def write_yaml(doc: TreeDocument) -> str:
-    """The document as YAML text."""
+def write_yaml(doc: TreeDocument, decorators: Collection[str] = ()) -> str:
+    """The document as YAML text; ``decorators`` are kinds beyond BT.CPP's that are written
+    with ``child:`` (the registry's decorators)."""
     lines: list[str] = []
     _key(doc, "mdrlbt", f"mdrlbt: {FORMAT_VERSION}", lines)
     if doc.name is not None:
@@ -159,7 +154,7 @@ def write_yaml(doc: TreeDocument) -> str:
     if doc.node_models:
         _key(doc, "node_models", "node_models:", lines)
         lines.extend(_data_block(doc.node_models, 1))
-    decorators = decorator_kinds(doc)
+    decorators = decorator_kinds(doc, decorators)
     subtrees = [(tree_id, tree) for tree_id, tree in doc.trees.items() if tree_id != doc.main_tree]
     if doc.main_tree in doc.trees:
         _key(doc, "root", "root:", lines)

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
-from mdrlbt.dsl.yaml_model import did_you_mean
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.experiment.table import Row
 from mdrlbt.experiment.table_loader import LoadedTable
 
@@ -43,7 +43,7 @@ def run_order(loaded: LoadedTable, only: Sequence[str]) -> list[Row]:
                 Diagnostic(
                     SourcePos(str(loaded.path), 1, 1),
                     f"--only: the table has no row {name!r}",
-                    did_you_mean(name, ids),
+                    choices_hint(name, ids, sort=True),
                     "experiment-only",
                 )
                 for name in unknown

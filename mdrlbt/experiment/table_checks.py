@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mdrlbt.dsl.diagnostics import Diagnostic
-from mdrlbt.dsl.yaml_model import did_you_mean
+from mdrlbt.dsl.names import choices_hint
 
 if TYPE_CHECKING:
     from mdrlbt.experiment.table_loader import LoadedTable
@@ -40,7 +40,10 @@ def duplicate_ids(loaded: LoadedTable) -> Iterator[Diagnostic]:
 def _unknown(loaded: LoadedTable, loc: tuple, name: str, what: str) -> Diagnostic:
     ids = [row.id for row in loaded.table.rows]
     return Diagnostic(
-        loaded.pos(loc), f"{what}: unknown row {name!r}", did_you_mean(name, ids), "table-row"
+        loaded.pos(loc),
+        f"{what}: unknown row {name!r}",
+        choices_hint(name, ids, sort=True),
+        "table-row",
     )
 
 
@@ -172,7 +175,7 @@ def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
                 "table-tree",
             )
             continue
-        learns = any(_is_learning(node, registry) for node in _nodes(doc))
+        learns = any(_is_learning(node, registry) for node in doc.walk())
         started = bool(row.init_from) and set(doc.brains) <= set(row.init_from)
         if learns and row.steps == 0 and not started:
             yield Diagnostic(
@@ -195,7 +198,7 @@ def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
                 yield Diagnostic(
                     loaded.pos(loc, key=True),
                     f"init_from: the tree has no brain {brain!r}",
-                    did_you_mean(brain, list(doc.brains)),
+                    choices_hint(brain, list(doc.brains), sort=True),
                     "table-brain",
                 )
             if source in rows and rows[source].steps == 0:
@@ -209,14 +212,6 @@ def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
 
 def _folder(path: Path) -> str:
     return str(path.parent) or "."
-
-
-def _nodes(doc):  # noqa: ANN001, ANN202 - a TreeDocument's nodes, depth first
-    stack = list(doc.trees.values())
-    while stack:
-        node = stack.pop()
-        yield node
-        stack.extend(node.children)
 
 
 def _is_learning(node, registry) -> bool:  # noqa: ANN001

@@ -1,6 +1,7 @@
 """Load an experiment table file safely, with every problem at file:line:col.
 
-Parsing, tag refusal and schema diagnostics are :func:`mdrlbt.dsl.yaml_model.load_yaml_model`'s
+Parsing, tag refusal and schema diagnostics are those of
+:func:`mdrlbt.dsl.settings_loader.load_settings_file`
 (ruamel's round-trip loader; no tags, so nothing in the file can run code). After the schema
 (``ExperimentTable``), references are checked: row ids are unique, ``after`` / ``init_from``
 / claims name rows of the table, dependencies have no cycle, tree files exist and parse,
@@ -17,7 +18,7 @@ from typing import Any
 from pydantic import BaseModel
 
 from mdrlbt.dsl.diagnostics import DiagnosticError, SourcePos
-from mdrlbt.dsl.yaml_model import Loc, YamlFileKind, by_place, load_yaml_model, position_of
+from mdrlbt.dsl.settings_loader import Loc, YamlFileKind, by_place, load_settings_file, position_of
 from mdrlbt.experiment.table import Claim, Defaults, ExperimentTable, PaperValues, Row
 from mdrlbt.experiment.table_checks import check_references
 
@@ -62,7 +63,7 @@ TABLE_FILE = YamlFileKind(
 def load_table(path: str | Path) -> LoadedTable:
     """Read and check a table file; ``DiagnosticError`` with every problem found."""
     path = Path(path)
-    table, root = load_yaml_model(path, ExperimentTable, TABLE_FILE)
+    table, root = load_settings_file(path, ExperimentTable, TABLE_FILE)
     loaded = LoadedTable(table, path, root)
     problems = check_references(loaded)
     if problems:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
-from mdrlbt.dsl.yaml_model import did_you_mean
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.sim.task_config import TaskConfig
 from mdrlbt.sim.task_loader import OBSERVATION_GROUPS, load_task
 
@@ -78,7 +78,7 @@ def find_task_file(scenario: str | Path, base: str | Path | None = None) -> Path
 def unknown_scenario_hint(scenario: str | Path, base: str | Path | None = None) -> str:
     """What a user who named a scenario that is not there should know."""
     if not is_scenario_path(scenario):
-        return did_you_mean(str(scenario), scenario_names())
+        return choices_hint(str(scenario), scenario_names(), sort=True)
     given = Path(scenario)
     where = Path(base) / given if base is not None and not given.is_absolute() else given
     return (

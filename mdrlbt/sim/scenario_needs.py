@@ -8,8 +8,6 @@ Scenario nodes (``TaskDone``, ``MoveTo``, ...) read a copy of the world, and lea
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-
 from pydantic import ValidationError
 
 from mdrlbt.bt.registry import Category
@@ -25,15 +23,6 @@ from mdrlbt.sim.task_config import TaskConfig
 _SCENARIO_KINDS = frozenset(node_type.name for node_type in SCENARIO_NODE_TYPES)
 
 
-def _nodes(doc: TreeDocument) -> Iterator[NodeDoc]:
-    """Every node of every tree of ``doc``, in file order."""
-    stack = list(reversed(doc.trees.values()))
-    while stack:
-        node = stack.pop()
-        yield node
-        stack.extend(reversed(node.children))
-
-
 def is_learning_kind(kind: str) -> bool:
     node_type = default_registry().get(kind)
     return node_type is not None and node_type.learning
@@ -43,7 +32,7 @@ def world_nodes(doc: TreeDocument) -> list[NodeDoc]:
     """The nodes of ``doc`` that only run in a simulated world (scenario and learning
     nodes), in file order."""
     return [
-        node for node in _nodes(doc) if node.kind in _SCENARIO_KINDS or is_learning_kind(node.kind)
+        node for node in doc.walk() if node.kind in _SCENARIO_KINDS or is_learning_kind(node.kind)
     ]
 
 
@@ -72,7 +61,7 @@ def brain_shapes(doc: TreeDocument, config: TaskConfig) -> list[BrainShape]:
     sizes = task_group_sizes(config)
     registry = default_registry()
     children: dict[str, int] = {}
-    for node in _nodes(doc):
+    for node in doc.walk():
         node_type = registry.get(node.kind)
         brain = node.attr("brain")
         if (

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
-from mdrlbt.dsl.yaml_model import did_you_mean
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.sim.geometry import Walls, yaw_of_quaternion
 from mdrlbt.sim.scene_file import scene_path, scene_text_problems, timestep_problem
 from mdrlbt.sim.task_loader import WALL_TAG, LoadedTask
@@ -87,7 +87,7 @@ def _agent_indices(
             Diagnostic(
                 loaded.pos(("agent", "body")),
                 f"agent.body: {scene_file} has no body {name!r}",
-                did_you_mean(name, _body_names(model)),
+                choices_hint(name, _body_names(model), sort=True),
                 code="scene-agent",
             )
         )
@@ -138,7 +138,7 @@ def _objects(loaded: LoadedTask, model: mujoco.MjModel, problems: list) -> list[
                 Diagnostic(
                     loaded.pos(loc, key=spec.body is None),
                     f"objects.{name}: {loaded.config.scene} has no body {body_name!r}",
-                    did_you_mean(body_name, _body_names(model)),
+                    choices_hint(body_name, _body_names(model), sort=True),
                     code="scene-object",
                 )
             )

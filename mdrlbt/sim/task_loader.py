@@ -1,6 +1,7 @@
 """Load a scenario's ``task.yaml`` safely into ``TaskConfig``, with file:line:col diagnostics.
 
-Parsing, tag refusal and schema diagnostics are :func:`mdrlbt.dsl.yaml_model.load_yaml_model`'s;
+Parsing, tag refusal and schema diagnostics are those of
+:func:`mdrlbt.dsl.settings_loader.load_settings_file`;
 this module adds the task's own reference checks. Every problem found is reported at once,
 each at its place in the user's file.
 """
@@ -15,7 +16,13 @@ from typing import Any
 from pydantic import BaseModel
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
-from mdrlbt.dsl.yaml_model import Loc, YamlFileKind, did_you_mean, load_yaml_model, position_of
+from mdrlbt.dsl.names import choices_hint
+from mdrlbt.dsl.settings_loader import (
+    Loc,
+    YamlFileKind,
+    load_settings_file,
+    position_of,
+)
 from mdrlbt.sim.task_config import TaskConfig
 
 OBSERVATION_GROUPS = ("rays", "self", "target", "tasks", "targets", "waypoint", "waypoints")
@@ -75,7 +82,7 @@ def _reference_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
             bad(
                 ("tasks", name, "reach"),
                 f"tasks.{name}.reach: unknown object {task.reach!r}",
-                did_you_mean(task.reach, objects),
+                choices_hint(task.reach, objects, sort=True),
             )
         elif task.needs_item and not any(
             task.reach in spec.fits for spec in config.objects.values() if spec.item
@@ -91,7 +98,7 @@ def _reference_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
                 bad(
                     ("objects", name, "fits", index),
                     f"objects.{name}.fits: unknown object {target!r}",
-                    did_you_mean(target, objects),
+                    choices_hint(target, objects, sort=True),
                 )
         if spec.fits and not spec.item:
             bad(
@@ -105,14 +112,14 @@ def _reference_diagnostics(loaded: LoadedTask) -> list[Diagnostic]:
             bad(
                 ("rays", "detectable_tags", index),
                 f"rays.detectable_tags: no object has tag {tag!r}",
-                did_you_mean(tag, sorted(tags)),
+                choices_hint(tag, tags, sort=True),
             )
     for index, group in enumerate(config.gym.observations):
         if group not in OBSERVATION_GROUPS:
             bad(
                 ("gym", "observations", index),
                 f"gym.observations: unknown observation group {group!r}",
-                did_you_mean(group, OBSERVATION_GROUPS),
+                choices_hint(group, OBSERVATION_GROUPS, sort=True),
             )
     return found
 
@@ -167,7 +174,7 @@ TASK_FILE = YamlFileKind(
 def load_task(path: str | Path) -> LoadedTask:
     """Read and validate a task file; raise ``DiagnosticError`` with every problem found."""
     path = Path(path)
-    config, tree = load_yaml_model(path, TaskConfig, TASK_FILE)
+    config, tree = load_settings_file(path, TaskConfig, TASK_FILE)
     loaded = LoadedTask(config, path, tree)
     problems = _reference_diagnostics(loaded) + _placement_diagnostics(loaded)
     if problems:

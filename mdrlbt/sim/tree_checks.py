@@ -21,7 +21,7 @@ from typing import Protocol
 from mdrlbt.compiler.memory_checks import memory_problems
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.model import Attribute, NodeDoc, TreeDocument
-from mdrlbt.dsl.yaml_model import did_you_mean
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
 from mdrlbt.sim.scenario_catalog import (
     GOAL_PREDICATES,
@@ -60,14 +60,6 @@ class Names(Protocol):
     def item_names(self) -> tuple[str, ...]: ...
 
 
-def _nodes(doc: TreeDocument) -> Iterator[NodeDoc]:
-    stack = list(reversed(doc.trees.values()))
-    while stack:
-        node = stack.pop()
-        yield node
-        stack.extend(reversed(node.children))
-
-
 def _choices(names: Names, kind: str) -> tuple[str, ...]:
     if kind == "task":
         return names.task_names
@@ -89,7 +81,7 @@ def _listed(attribute: Attribute) -> Iterator[tuple[SourcePos, str]]:
 def check_scenario_names(doc: TreeDocument, names: Names, scenario: str) -> list[Diagnostic]:
     """A diagnostic for every scenario node port naming nothing of ``scenario``."""
     problems: list[Diagnostic] = []
-    for node in _nodes(doc):
+    for node in doc.walk():
         for port in _SCENARIO_KINDS.get(node.kind, ()):
             attribute = node.attrs.get(port)
             if attribute is None or _is_reference(attribute.value):
@@ -104,7 +96,11 @@ def check_scenario_names(doc: TreeDocument, names: Names, scenario: str) -> list
             for pos, name in given:
                 if name in choices:
                     continue
-                hint = did_you_mean(name, choices) if choices else f"{scenario} has no {kind}s"
+                hint = (
+                    choices_hint(name, choices, sort=True)
+                    if choices
+                    else f"{scenario} has no {kind}s"
+                )
                 problems.append(
                     Diagnostic(
                         pos,
@@ -133,7 +129,7 @@ def _goal_problem(node: NodeDoc, names: NameTable) -> Diagnostic | None:
         return Diagnostic(
             goal.pos if goal is not None else node.pos,
             f"Learn: unknown goal {predicate!r}",
-            did_you_mean(predicate, GOAL_PREDICATES),
+            choices_hint(predicate, GOAL_PREDICATES, sort=True),
             code="learning-goal",
         )
     aim = target.value if target is not None else ""
@@ -146,7 +142,7 @@ def _goal_problem(node: NodeDoc, names: NameTable) -> Diagnostic | None:
         target.pos if target is not None else node.pos,
         f"Learn: goal {predicate!r} needs {what} of scenario {names.scenario} as its target, "
         f"got {aim!r}",
-        did_you_mean(aim, choices),
+        choices_hint(aim, choices, sort=True),
         code="learning-goal",
     )
 
@@ -155,7 +151,7 @@ def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic
     """``Learn`` goals and targets, and the brains' observation groups and action spaces."""
     problems = [
         found
-        for node in _nodes(doc)
+        for node in doc.walk()
         if node.kind == LEARN_KIND and (found := _goal_problem(node, names)) is not None
     ]
     for brain in doc.brains.values():
@@ -167,7 +163,7 @@ def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic
                     Diagnostic(
                         pos or brain.pos,
                         f"brain '{brain.name}': unknown observation group {group!r}",
-                        did_you_mean(group, names.observation_groups),
+                        choices_hint(group, names.observation_groups, sort=True),
                         code="brain-observations",
                     )
                 )
@@ -177,7 +173,7 @@ def check_learning_names(doc: TreeDocument, names: NameTable) -> list[Diagnostic
                 Diagnostic(
                     brain.key_pos.get("actions", brain.pos),
                     f"brain '{brain.name}': unknown action space {actions!r}",
-                    did_you_mean(actions, names.action_spaces),
+                    choices_hint(actions, names.action_spaces, sort=True),
                     code="brain-actions",
                 )
             )
@@ -204,7 +200,7 @@ def check_navigation_actions(doc: TreeDocument) -> list[Diagnostic]:
             f"give brain '{continuous[0]}' 'actions: move4', or leave {node.kind} out",
             code="scenario-actions",
         )
-        for node in _nodes(doc)
+        for node in doc.walk()
         if node.kind in NAVIGATING_KINDS
     ]
 

@@ -70,13 +70,10 @@ def _error(pos: SourcePos, message: str, hint: str, code: str) -> DiagnosticErro
 def _uses(doc: TreeDocument) -> dict[str, NodeDoc]:
     """The first learning node using each brain."""
     found: dict[str, NodeDoc] = {}
-    stack = list(doc.trees.values())
-    while stack:
-        node = stack.pop()
+    for node in doc.walk():
         brain = node.attr("brain")
         if node.kind in LEARNING_CLASSES and brain is not None:
             found.setdefault(brain, node)
-        stack.extend(node.children)
     return found
 
 
@@ -171,10 +168,7 @@ def check_learning_nodes(doc: TreeDocument, sim: SimWorld) -> None:
     values, not blackboard entries, the compiler checks)."""
     goals = GoalFactory(sim)
     problems: list[Diagnostic] = []
-    stack = list(doc.trees.values())
-    while stack:
-        node = stack.pop()
-        stack.extend(node.children)
+    for node in doc.walk():
         if node.kind != "Learn":
             continue
         predicate, target = node.attr("goal") or "", node.attr("target") or ""

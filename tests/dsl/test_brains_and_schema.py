@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, get_origin
 
 import pytest
 
-from mdrlbt.dsl.schema import tree_schema
+from mdrlbt.compiler.schema import tree_schema
 from mdrlbt.dsl.source import SourceText
+from mdrlbt.dsl.xml_brains import LIST_KEYS
 from mdrlbt.dsl.xml_loader import load_xml
 from mdrlbt.node_kinds import default_registry
+from mdrlbt.rl.config import BrainSettings
 
 TREE = '<BehaviorTree ID="main"><AlwaysSuccess/></BehaviorTree>'
 
@@ -41,6 +43,11 @@ def test_brain_attributes_read_with_yaml_types() -> None:
         "hyperparameters": {"batch_size": 256, "learning_rate": 3.0e-4, "beta": [1, 2]},
     }
     assert [type(v) for v in settings["hyperparameters"].values()] == [int, float, list]
+
+
+def test_xml_lists_without_brackets_exactly_the_list_settings_of_a_brain() -> None:
+    fields = BrainSettings.model_fields.items()
+    assert {name for name, info in fields if get_origin(info.annotation) is list} == LIST_KEYS
 
 
 def test_brain_keys_and_list_items_have_their_own_columns() -> None:

@@ -9,8 +9,7 @@ Schema problems are all reported at once, each at its place in the user's file.
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
@@ -23,6 +22,7 @@ from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.reader import ReaderError
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.names import choices_hint
 from mdrlbt.dsl.source import FileKind, SourceText, read_source
 from mdrlbt.dsl.yaml_parse import c_events, has_c_parser, pure_events
 
@@ -41,12 +41,6 @@ class YamlFileKind:
     tag_hint: str
     valid_keys: Callable[[Loc], list[str]]
     """The keys allowed at a place, for unknown-key hints."""
-
-
-def did_you_mean(name: str, choices: Sequence[str]) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
-    listed = ", ".join(sorted(choices))
-    return f"did you mean {close[0]!r}? valid: {listed}" if close else f"valid: {listed}"
 
 
 def position_of(tree: Any, loc: Loc, file: str, *, key: bool = False) -> SourcePos:
@@ -75,7 +69,7 @@ def by_place(problems: list[Diagnostic]) -> list[Diagnostic]:
     return sorted(problems, key=lambda d: (d.pos.line, d.pos.column))
 
 
-def load_yaml_model(
+def load_settings_file(
     path: Path, model: type[Model], kind: YamlFileKind
 ) -> tuple[Model, CommentedMap]:
     """Read, parse and validate ``path``: the model and the parsed tree (for positions).
@@ -180,7 +174,7 @@ def _schema_problems(
         if error_type == "extra_forbidden":
             where = loc[:-1]
             message = f"unknown key {loc[-1]!r} in {dotted(where)}"
-            hint = did_you_mean(str(loc[-1]), kind.valid_keys(where))
+            hint = choices_hint(str(loc[-1]), kind.valid_keys(where), sort=True)
             pos = position_of(root, loc, file, key=True)
         elif error_type == "missing":
             message = f"missing key {loc[-1]!r} in {dotted(loc[:-1])}"
