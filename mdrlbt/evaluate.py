@@ -256,12 +256,12 @@ def _learning_nodes(doc: Any, registry: Any) -> list[Any]:
 def load_plain_tree(path: str) -> tuple[Any, Any]:
     """The document and compiled blueprint of a tree of normal nodes; ``DiagnosticError``
     for any problem with the file, its scenario or its scenario names (checked without
-    building the world: ``tree_checks.scenario_checks``)."""
+    building the world: ``compiler.scenario_checks``)."""
     from mdrlbt.compiler import compile_tree
+    from mdrlbt.compiler.scenario_checks import missing_scenario, scenario_checks
     from mdrlbt.dsl.loader import has_errors, read_document
     from mdrlbt.node_kinds import default_registry
     from mdrlbt.sim.scenario_catalog import scenario_names
-    from mdrlbt.sim.tree_checks import missing_scenario, scenario_checks
 
     doc, diagnostics = read_document(path)
     if doc is None or has_errors(diagnostics):
@@ -306,9 +306,9 @@ def prepare(
     unless ``deterministic`` is false) and build its world of ``envs`` copies."""
     if Path(path).is_dir():
         return _prepare_run_directory(path, envs, seed, deterministic, checkpoint)
+    from mdrlbt.compiler.scenario_checks import scenario_task_file
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
-    from mdrlbt.sim.tree_checks import scenario_task_file
     from mdrlbt.sim.world import World
 
     doc, blueprint = load_plain_tree(path)

@@ -13,6 +13,7 @@ See :mod:`mdrlbt.bt.node` for how to write a leaf and :mod:`mdrlbt.bt.blackboard
 scoping; the compiler builds trees from documents.
 """
 
+from mdrlbt.bt.ascii_tree import ascii_tree
 from mdrlbt.bt.blackboard import UNSET, Blackboard, Entry
 from mdrlbt.bt.errors import TickError
 from mdrlbt.bt.node import (
@@ -24,7 +25,6 @@ from mdrlbt.bt.node import (
     StatefulActionNode,
     TreeNode,
 )
-from mdrlbt.bt.render import render_tree
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 from mdrlbt.bt.tree import ManualClock, Tree
 
@@ -48,5 +48,5 @@ __all__ = [
     "TickError",
     "Tree",
     "TreeNode",
-    "render_tree",
+    "ascii_tree",
 ]

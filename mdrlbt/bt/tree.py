@@ -23,10 +23,10 @@ from __future__ import annotations
 import sys
 from typing import Any
 
+from mdrlbt.bt.ascii_tree import ascii_tree
 from mdrlbt.bt.blackboard import Blackboard
 from mdrlbt.bt.clock import Clock, ManualClock, wall_clock
 from mdrlbt.bt.node import TreeNode
-from mdrlbt.bt.render import render_tree
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 
 __all__ = ["Clock", "ManualClock", "Tree", "ensure_stack_for_depth"]
@@ -108,7 +108,7 @@ class Tree:
             node.status = IDLE
 
     def render(self, statuses: bool = True) -> str:
-        return render_tree(self.root, statuses=statuses)
+        return ascii_tree(self.root, statuses=statuses)
 
     def __str__(self) -> str:
         return self.render()

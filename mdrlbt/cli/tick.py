@@ -12,8 +12,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from types import TracebackType
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -25,7 +24,7 @@ if TYPE_CHECKING:
     from mdrlbt.bt.blackboard import Blackboard
     from mdrlbt.bt.tree import Tree
     from mdrlbt.compiler import Blueprint
-    from mdrlbt.dsl.model import NodeDoc, TreeDocument
+    from mdrlbt.dsl.model import TreeDocument
 
 
 @dataclass(frozen=True, slots=True)
@@ -41,47 +40,15 @@ class TickRecord:
         return {"tick": self.index, "time": self.seconds, "status": self.status}
 
 
-def nodes_in_build_order(doc: TreeDocument) -> list[NodeDoc]:
-    """The document's nodes in the order ``compile_tree`` builds them (post-order, every
-    ``SubTree`` expanded before the SubTree node itself), so index ``i`` is ``tree.nodes[i]``."""
-    order: list[NodeDoc] = []
-    stack: list[tuple[NodeDoc, bool]] = [(doc.root, False)]
-    while stack:
-        node, expanded = stack.pop()
-        if expanded:
-            order.append(node)
-            continue
-        stack.append((node, True))
-        if node.kind == "SubTree":
-            subtree = doc.trees.get(node.attr("ID") or "")
-            if subtree is not None:
-                stack.append((subtree, False))
-        else:
-            stack.extend((child, False) for child in reversed(node.children))
-    return order
-
-
-def raising_node_index(tree: Tree, traceback: TracebackType | None) -> int | None:
-    """The index in ``tree.nodes`` of the innermost node whose method raised."""
-    index_of = {id(node): i for i, node in enumerate(tree.nodes)}
-    found: int | None = None
-    while traceback is not None:
-        owner: Any = traceback.tb_frame.f_locals.get("self")
-        if owner is not None and id(owner) in index_of:
-            found = index_of[id(owner)]
-        traceback = traceback.tb_next
-    return found
-
-
 def _error_diagnostic(
-    doc: TreeDocument, tree: Tree, record: TickRecord, error: Exception
+    doc: TreeDocument, blueprint: Blueprint, tree: Tree, record: TickRecord, error: Exception
 ) -> Diagnostic:
-    order = nodes_in_build_order(doc)
-    index = raising_node_index(tree, error.__traceback__)
-    known = index is not None and len(order) == len(tree.nodes)
-    node = order[index] if known and index is not None else doc.root
+    from mdrlbt.bt.error_origin import error_origin
+
+    origin = error_origin(error)
+    pos = doc.root.pos if origin is None else blueprint.nodes[tree.nodes.index(origin)].pos
     return Diagnostic(
-        node.pos,
+        pos,
         f"tick {record.index} (t={record.seconds:.3f} s): {error}",
         "the tree stopped here; fix the node or give the entry with --blackboard key=value",
         "tick.runtime",
@@ -91,10 +58,10 @@ def _error_diagnostic(
 def world_node_problem(doc: TreeDocument, path: str) -> Diagnostic | None:
     """A diagnostic at the first node the tree builds that needs a simulated world (a
     scenario or learning node), naming the command that runs such a tree."""
-    from mdrlbt.sim.scenario_needs import is_learning_kind, world_nodes
+    from mdrlbt.compiler.scenario_needs import is_learning_kind, world_nodes
 
     needing = {id(node) for node in world_nodes(doc)}
-    built = [node for node in nodes_in_build_order(doc) if id(node) in needing]
+    built = [node for node in doc.walk_expanded() if id(node) in needing]
     if not built:
         return None
     first = min(built, key=lambda node: (node.pos.file, node.pos.line, node.pos.column))
@@ -144,7 +111,7 @@ def run_ticks(
     from mdrlbt.bt.tree import ManualClock
 
     clock = ManualClock()
-    tree = blueprint.instantiate(blackboard=blackboard, clock=clock)
+    tree = blueprint.instantiate(blackboard=blackboard, clock=clock, report_origins=True)
     records: list[TickRecord] = []
     for index in range(1, ticks + 1):
         clock.now = (index - 1) * period_ms / 1000.0
@@ -152,7 +119,7 @@ def run_ticks(
             status = tree.tick_once()
         except (TickError, ConversionError) as error:
             failed = TickRecord(index, clock.now, "ERROR")
-            return records, _error_diagnostic(doc, tree, failed, error)
+            return records, _error_diagnostic(doc, blueprint, tree, failed, error)
         records.append(TickRecord(index, clock.now, status.name))
     return records, None
 

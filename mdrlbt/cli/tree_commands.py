@@ -47,7 +47,7 @@ def _file_diagnostics(path: str) -> list[Diagnostic]:
     if doc is None or has_errors(diagnostics):
         return diagnostics
     from mdrlbt.compiler import check
-    from mdrlbt.sim.tree_checks import scenario_checks
+    from mdrlbt.compiler.scenario_checks import scenario_checks
 
     return diagnostics + check(doc) + scenario_checks(doc)
 
@@ -84,14 +84,16 @@ def show(
     """Draw the tree in the terminal, learning nodes highlighted with their brain."""
     from rich.console import Console
 
-    from mdrlbt.display import dot_graph, rich_tree
+    from mdrlbt.cli.tree_drawing import dot_graph, rich_tree
+    from mdrlbt.node_kinds import default_registry
 
     if dot is not None:
         check_output(dot, "--dot")
     doc = _load(file)
-    Console().print(rich_tree(doc))
+    learning = [node_type.name for node_type in default_registry() if node_type.learning]
+    Console().print(rich_tree(doc, learning))
     if dot is not None:
-        write_output(dot, dot_graph(doc))
+        write_output(dot, dot_graph(doc, learning))
 
 
 def convert(

@@ -2,8 +2,9 @@
 is a loop over prepared records (no parsing, no validation, no recursion).
 
 ``nodes`` lists one :class:`NodePlan` per node in post-order (children before parents), with
-every SubTree expanded; ``scopes`` lists the blackboards to create (index 0 is the root; a
-SubTree adds one, with its remappings). Port values are converted and scripts parsed here,
+every SubTree expanded, each with the place in the tree file it was written at; ``scopes``
+lists the blackboards to create (index 0 is the root; a SubTree adds one, with its
+remappings). Port values are converted and scripts parsed here,
 once; ``instantiate`` only binds ``{key}`` ports and script names to the new blackboards.
 """
 
@@ -15,10 +16,12 @@ from typing import Any
 
 from mdrlbt.bt.blackboard import Blackboard
 from mdrlbt.bt.conditions import ConditionScripts
+from mdrlbt.bt.error_origin import reporting_origin
 from mdrlbt.bt.ports import Constant, EntryInput, EntryOutput, PortHandle
 from mdrlbt.bt.script import Script
 from mdrlbt.bt.script_ports import BoundScript
 from mdrlbt.bt.tree import Clock, Tree, ensure_stack_for_depth
+from mdrlbt.dsl.diagnostics import SourcePos
 
 CONSTANT, INPUT, OUTPUT = 0, 1, 2
 
@@ -48,6 +51,9 @@ class NodePlan:
     scope: int
     ports: tuple[PortPlan, ...]
     child_count: int
+    pos: SourcePos
+    """Where the node is written in the tree file (inside the subtree's own tree for the
+    nodes of an expanded SubTree)."""
     conditions: tuple[tuple[str, Script], ...] = ()
 
 
@@ -66,10 +72,14 @@ class Blueprint:
         blackboard: Blackboard | None = None,
         context: Any = None,
         clock: Clock | None = None,
+        *,
+        report_origins: bool = False,
     ) -> Tree:
         """A fresh tree instance. ``blackboard`` becomes its root blackboard (a new one if
         None), ``context`` is reachable from every node as ``node.tree.context``, ``clock``
-        returns seconds (default ``time.monotonic``)."""
+        returns seconds (default ``time.monotonic``). With ``report_origins`` a runtime error
+        names the node that raised it (``mdrlbt.bt.error_origin``; ``tree.nodes[i]`` is
+        built from ``nodes[i]``, which says where it is written)."""
         root_blackboard = blackboard if blackboard is not None else Blackboard()
         tree = Tree(root_blackboard, context, clock, self.name)
         blackboards = _make_blackboards(self.scopes, root_blackboard)
@@ -90,7 +100,8 @@ class Blueprint:
                 del stack[-plan.child_count :]
             else:
                 children = []
-            node = plan.node_class(plan.name, plan.kind, tree, scope, ports, children)
+            node_class = reporting_origin(plan.node_class) if report_origins else plan.node_class
+            node = node_class(plan.name, plan.kind, tree, scope, ports, children)
             if plan.conditions:
                 label = node.label
                 node.conditions = ConditionScripts(

@@ -91,7 +91,7 @@ def _node_plan(ctx: CheckContext, node: NodeDoc, scope: int, child_count: int) -
     is_subtree = node.kind == "SubTree"
     name = node.attr("name") or (node.attr("ID") if is_subtree else None) or node.kind
     ports = () if is_subtree else _port_plans(node, node_type)
-    return NodePlan(node_class, name, node.kind, scope, ports, child_count, conditions)
+    return NodePlan(node_class, name, node.kind, scope, ports, child_count, node.pos, conditions)
 
 
 def build_blueprint(ctx: CheckContext) -> Blueprint:

@@ -18,19 +18,10 @@ CONCURRENT_KINDS = frozenset({"Parallel", "ParallelAll"})
 
 def _first_driver(ctx: CheckContext, branch: NodeDoc) -> NodeDoc | None:
     """The first node of ``branch`` (SubTrees expanded) whose type drives the agent."""
-    stack, seen = [branch], set()
-    while stack:
-        node = stack.pop()
+    for node in ctx.doc.walk_expanded(branch):
         node_type = ctx.node_type(node.kind)
         if node_type is not None and node_type.drives:
             return node
-        if node.kind == "SubTree":
-            tree_id = node.attr("ID") or ""
-            included = ctx.doc.trees.get(tree_id)
-            if included is not None and tree_id not in seen:
-                seen.add(tree_id)
-                stack.append(included)
-        stack.extend(reversed(node.children))
     return None
 
 

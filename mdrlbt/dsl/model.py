@@ -156,6 +156,23 @@ class TreeDocument:
         for root in self.trees.values():
             yield from root.walk()
 
+    def walk_expanded(self, start: NodeDoc | None = None) -> Iterator[NodeDoc]:
+        """The nodes that run under ``start`` (default: the main tree's root) in file order,
+        each ``SubTree`` node followed by the nodes of the tree it names: each named tree
+        once, and a name the file has no tree for adds nothing."""
+        seen: set[str] = set()
+        stack = [self.root if start is None else start]
+        while stack:
+            node = stack.pop()
+            yield node
+            if node.kind == "SubTree":
+                tree_id = node.attr("ID") or ""
+                included = self.trees.get(tree_id)
+                if included is not None and tree_id not in seen:
+                    seen.add(tree_id)
+                    stack.append(included)
+            stack.extend(reversed(node.children))
+
 
 def node_identity(node: NodeDoc) -> tuple[Any, ...]:
     """Kind, attributes and number of children of every node below ``node``, in file order

@@ -16,6 +16,7 @@ import numpy as np
 from mdrlbt.bt.registry import Registry
 from mdrlbt.compiler import Blueprint, compile_tree
 from mdrlbt.compiler.memory_checks import BrainShape, memory_problems
+from mdrlbt.compiler.scenario_checks import NAVIGATING_KINDS
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
@@ -27,7 +28,6 @@ from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
 from mdrlbt.node_kinds import default_registry
 from mdrlbt.rl.transitions import ActionSpace
-from mdrlbt.sim.tree_checks import NAVIGATING_KINDS
 from mdrlbt.training.sim_binding import (
     ACTION_SPACES,
     GoalFactory,
@@ -122,7 +122,7 @@ def prepare(
     ``task_file`` is the scenario's task file when it is known already (a run directory's
     copy of the tree names its scenario as the original did, relative to the original's
     folder: ``run_task_file``); else it is the one the tree names."""
-    from mdrlbt.sim.tree_checks import (
+    from mdrlbt.compiler.scenario_checks import (
         check_navigation_actions,
         check_scenario_names,
         scenario_task_file,

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from sim_trees import Copies, tree_file
 
+from mdrlbt.compiler.scenario_checks import check_scenario_names
 from mdrlbt.dsl.loader import load_document
 from mdrlbt.sim.navigation import build_grid
-from mdrlbt.sim.tree_checks import check_scenario_names
 from mdrlbt.sim.world import World
 
 COPIES = 3

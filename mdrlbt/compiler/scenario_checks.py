@@ -1,14 +1,15 @@
 """Checks of a tree against the scenario it names, without MuJoCo (``mdrlbt validate``).
 
-The compiler knows node types and ports, not scenarios. These checks read the scenario's
-task.yaml (``scenario_catalog``) and report, each at its place in the tree file with the
-valid choices: an unknown scenario (a built-in name, or a path read from the tree file's
-folder: ``scenario_task_file``); a scenario node's task, item or object (and each name of
-``SetNearest``'s list) that the scenario does not have; a ``Learn`` node's goal and target;
-a brain's observation groups and action space; path-finding nodes beside continuous
-brains; brains whose buffers cannot fit in memory. ``scenario_checks`` runs them all, with
-the text checks of the scenario's scene (``mdrlbt validate`` and ``eval``);
-``check_scenario_names`` and ``check_navigation_actions`` also serve training.
+The document checks know node types and ports; these know the scenario too: they read its
+task.yaml (``mdrlbt.sim.scenario_catalog``, no MuJoCo) and report, each at its place in
+the tree file with the valid choices: an unknown scenario (a built-in name, or a path read
+from the tree file's folder: ``scenario_task_file``); a scenario node's task, item or
+object (and each name of ``SetNearest``'s list) that the scenario does not have; a
+``Learn`` node's goal and target; a brain's observation groups and action space;
+path-finding nodes beside continuous brains; brains whose buffers cannot fit in memory.
+``scenario_checks`` runs them all, with the text checks of the scenario's scene
+(``mdrlbt validate`` and ``eval``); ``check_scenario_names`` and
+``check_navigation_actions`` also serve training.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 from typing import Protocol
 
 from mdrlbt.compiler.memory_checks import memory_problems
+from mdrlbt.compiler.scenario_needs import brain_shapes, missing_scenario_problem
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.model import Attribute, NodeDoc, TreeDocument
 from mdrlbt.dsl.names import choices_hint
@@ -31,7 +33,6 @@ from mdrlbt.sim.scenario_catalog import (
     split_names,
     unknown_scenario_hint,
 )
-from mdrlbt.sim.scenario_needs import brain_shapes, missing_scenario_problem
 from mdrlbt.sim.scene_file import scene_text_problems
 from mdrlbt.sim.task_loader import load_task
 

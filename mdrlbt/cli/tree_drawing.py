@@ -13,20 +13,9 @@ from rich.tree import Tree as RichTree
 
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 
-LEARNING_KINDS = frozenset({"Learn", "LearningSequence", "LearningFallback"})
 LEARNING_STYLE = "bold magenta"
 KIND_STYLE = "bold cyan"
 MAX_ATTRIBUTE_TEXT = 40
-
-
-def learning_kinds() -> frozenset[str]:
-    """Kinds the registry marks as learning nodes (the known three if it cannot load)."""
-    try:
-        from mdrlbt.node_kinds import default_registry
-
-        return frozenset(t.name for t in default_registry() if t.learning) | LEARNING_KINDS
-    except ImportError:
-        return LEARNING_KINDS
 
 
 def _short(value: str) -> str:
@@ -59,9 +48,9 @@ def _add_nodes(branch: RichTree, root: NodeDoc, learning: Collection[str]) -> No
         stack.extend((child_branch, child) for child in reversed(node.children))
 
 
-def rich_tree(doc: TreeDocument, learning: Collection[str] | None = None) -> RichTree:
-    """The whole document: its brains, then each tree (the main one first)."""
-    learning = learning_kinds() if learning is None else learning
+def rich_tree(doc: TreeDocument, learning: Collection[str]) -> RichTree:
+    """The whole document: its brains, then each tree (the main one first); ``learning``
+    names the learning kinds, which stand out."""
     title = Text(doc.name or doc.path, style="bold")
     if doc.scenario:
         title.append(f"  scenario={doc.scenario}", style="dim")
@@ -88,9 +77,8 @@ def _dot_quote(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def dot_graph(doc: TreeDocument, learning: Collection[str] | None = None) -> str:
-    """Graphviz DOT: one cluster per tree, learning nodes filled."""
-    learning = learning_kinds() if learning is None else learning
+def dot_graph(doc: TreeDocument, learning: Collection[str]) -> str:
+    """Graphviz DOT: one cluster per tree, the nodes of the ``learning`` kinds filled."""
     lines = ["digraph tree {", "  node [shape=box, fontname=Helvetica];"]
     counter = 0
     for index, (tree_id, root) in enumerate(doc.trees.items()):

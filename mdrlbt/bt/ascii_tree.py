@@ -13,7 +13,7 @@ if TYPE_CHECKING:
 _INDENT = "    "
 
 
-def render_tree(root: TreeNode, statuses: bool = True) -> str:
+def ascii_tree(root: TreeNode, statuses: bool = True) -> str:
     """One line per node: ``[-]`` for nodes with children, ``-->`` for leaves, indented by
     depth, with the status unless ``statuses`` is False or the node is IDLE. Iterative, so
     any depth renders."""

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from mdrlbt.compiler.scenario_checks import scenario_checks
 from mdrlbt.dsl.loader import load_document
-from mdrlbt.sim.tree_checks import scenario_checks
 
 EXP3_OBJECTS = (
     "criminal, door, extinguisher1, extinguisher2, extinguisher3, fire1, fire2, victim1, "
