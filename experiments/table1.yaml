@@ -27,7 +27,7 @@ defaults:
   episodes: 32000       # as the paper: split over each row's seeds
   seeds: [0, 1, 2]      # training seeds of every row that learns
   eval_seed: 1          # evaluation placements differ from training's (seeds 0-2)
-  n_envs: 16            # copies trained together
+  n_envs: 32            # copies trained together, as `mdrlbt train`
   eval_envs: 256        # copies evaluated together
 rows:
   # ---- experiment 1: fire_rescue_1 (victim, fire, criminal in any order)

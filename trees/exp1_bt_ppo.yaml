@@ -11,9 +11,10 @@
 # - reward: +1 on reaching the object; a small cost per step (-0.001) prefers short routes
 #   and a wall cost (-0.05) weighs a contact (1 point of score) a little above its share of
 #   a task's +1 (33 points), so the policy keeps off the walls;
-# - PPO: ML-Agents-like sizes; 8192-step buffers (256 steps of 32 copies) with 3 epochs of
-#   512-sample batches; learning rate, entropy and clipping decay linearly to 0 over
-#   max_steps, so the policy settles by the end of the 10^6-step budget;
+# - PPO: the tool's defaults for a navigator, written out: 4096-step buffers (128 steps of
+#   32 copies) with 3 epochs of 256-sample batches, entropy bonus 0.01 (twice ML-Agents'),
+#   measured over three seeds on fire_rescue_1 and 2; learning rate, entropy and clipping
+#   decay linearly to 0 over max_steps, so the policy settles by the end of the budget;
 # - max_steps is also the run's default budget (`mdrlbt train` trains until it).
 mdrlbt: 1
 name: exp1-bt-ppo
@@ -24,12 +25,13 @@ brains:
     observations: [rays, target, self]
     actions: move4                # forward, backward, turn left, turn right
     hyperparameters:
-      batch_size: 512
-      buffer_size: 8192
+      batch_size: 256
+      buffer_size: 4096
       learning_rate: 3.0e-4
-      beta: 5.0e-3
+      beta: 1.0e-2
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    time_horizon: 64              # cut and bootstrap every 64 decisions (ML-Agents' default)
     reward_signals: {extrinsic: {gamma: 0.99}}
     max_steps: 1000000
 root:

@@ -13,11 +13,13 @@ brains:
     observations: [rays, self, tasks, targets]
     actions: move4
     hyperparameters:
-      batch_size: 512
-      buffer_size: 8192
+      batch_size: 256
+      buffer_size: 4096
+      beta: 1.0e-2
       learning_rate: 3.0e-4
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    time_horizon: 64              # cut and bootstrap every 64 decisions (ML-Agents' default)
 root:
   Learn: {name: rescue, brain: agent, goal: complete, success_reward: 1.0,
           step_penalty: -0.001, wall_penalty: -0.05}

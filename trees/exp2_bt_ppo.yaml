@@ -11,12 +11,13 @@ brains:
     observations: [rays, target, self]
     actions: move4
     hyperparameters:
-      batch_size: 512
-      buffer_size: 8192
+      batch_size: 256
+      buffer_size: 4096
       learning_rate: 3.0e-4
-      beta: 5.0e-3
+      beta: 1.0e-2
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    time_horizon: 64              # cut and bootstrap every 64 decisions (ML-Agents' default)
     reward_signals: {extrinsic: {gamma: 0.99}}
 root:
   Sequence:

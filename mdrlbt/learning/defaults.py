@@ -11,7 +11,12 @@ the runs):
 - every brain normalizes its observations (the ray, target and self groups have very
   different scales);
 - PPO action brains collect ``PPO_STEPS_PER_COPY`` steps of every copy per update, in 16
-  minibatches (8192 and 512 at the 32 copies of ``mdrlbt train``);
+  minibatches (4096 and 256 at the 32 copies of ``mdrlbt train``), with twice ML-Agents'
+  entropy bonus (``PPO_BETA``): fewer, larger updates left one fire_rescue_1 seed of three
+  learning too slowly, and more updates at the old bonus let one fire_rescue_2 seed settle
+  on a policy that completes half the tasks; and they cut a copy's trajectory every
+  ``PPO_TIME_HORIZON`` decisions (ML-Agents' ``time_horizon`` default), bootstrapping from
+  the value there, which took fire_rescue_2 from about 80 to 95 by 450k steps;
 - SAC action brains hold each decision ``SAC_ACTION_REPEAT`` control steps and learn from
   ``SAC_N_STEP``-step returns, one gradient step per ``SAC_STEPS_PER_UPDATE`` decisions, with
   a lower start temperature and ML-Agents' discrete target entropy: at 0.1 s decisions on a
@@ -29,7 +34,9 @@ from typing import Any
 from mdrlbt.learning.brain import BrainKind
 from mdrlbt.rl.config import BrainSettings
 
-PPO_STEPS_PER_COPY = 256
+PPO_STEPS_PER_COPY = 128
+PPO_BETA = 1.0e-2
+PPO_TIME_HORIZON = 64
 PPO_MINIBATCHES = 16
 SAC_ACTION_REPEAT = 3
 SAC_N_STEP = 5
@@ -64,7 +71,8 @@ def _hyperparameters(settings: BrainSettings, kind: BrainKind, n_envs: int) -> d
     given = settings.hyperparameters.get("buffer_size")
     buffer_size = given if isinstance(given, int) and given > 0 else per_copy * n_envs
     minibatches = PPO_MINIBATCHES if action else PLANNER_MINIBATCHES
-    return {"buffer_size": buffer_size, "batch_size": max(buffer_size // minibatches, 1)}
+    sizes = {"buffer_size": buffer_size, "batch_size": max(buffer_size // minibatches, 1)}
+    return {**sizes, "beta": PPO_BETA} if action else sizes
 
 
 def with_defaults(settings: BrainSettings, kind: BrainKind, n_envs: int) -> BrainSettings:
@@ -78,4 +86,6 @@ def with_defaults(settings: BrainSettings, kind: BrainKind, n_envs: int) -> Brai
     chosen = settings.model_fields_set
     if settings.algorithm == "sac" and kind is BrainKind.ACTION and "action_repeat" not in chosen:
         update["action_repeat"] = SAC_ACTION_REPEAT
+    if settings.algorithm == "ppo" and kind is BrainKind.ACTION and "time_horizon" not in chosen:
+        update["time_horizon"] = PPO_TIME_HORIZON
     return settings.model_copy(update=update)

@@ -14,9 +14,9 @@ def brain(**keys: object) -> BrainSettings:
 def test_a_ppo_navigator_gets_buffers_per_copy_and_normalization() -> None:
     settings = with_defaults(brain(algorithm="ppo", actions="move4"), BrainKind.ACTION, 32)
     hp = settings.ppo()
-    assert (hp.buffer_size, hp.batch_size, hp.num_epoch) == (8192, 512, 3)
+    assert (hp.buffer_size, hp.batch_size, hp.num_epoch, hp.beta) == (4096, 256, 3, 1.0e-2)
     assert settings.network_settings.normalize is True
-    assert settings.action_repeat == 1
+    assert (settings.action_repeat, settings.time_horizon) == (1, 64)
 
 
 def test_a_sac_navigator_gets_n_step_returns_and_an_action_repeat() -> None:
@@ -29,7 +29,7 @@ def test_a_sac_navigator_gets_n_step_returns_and_an_action_repeat() -> None:
 
 def test_planners_count_in_decisions() -> None:
     ppo = with_defaults(brain(algorithm="ppo"), BrainKind.OPTION, 32).ppo()
-    assert (ppo.buffer_size, ppo.batch_size) == (128, 32)
+    assert (ppo.buffer_size, ppo.batch_size, ppo.beta) == (128, 32, 5.0e-3)
     sac = with_defaults(brain(algorithm="sac"), BrainKind.OPTION, 32)
     assert (sac.sac().steps_per_update, sac.sac().buffer_init_steps) == (0.25, 64)
     assert sac.action_repeat == 1
