@@ -1,3 +1,9 @@
-"""mdrlbt: behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes."""
+"""mdrlbt: behavior trees with deep-RL learning nodes (MDRL-BT), trained in MuJoCo scenes.
+
+Layers, bottom first (a module imports only its own package and lower layers; the order is
+written down and checked in ``tests/test_layers.py``): the ground floor ``bt`` (tick
+runtime), ``dsl`` (tree files as text) and ``rl`` (PPO, SAC); ``learning`` and ``sim``;
+``node_kinds``; ``compiler``; the training, evaluation and experiment runs; ``cli``.
+"""
 
 __version__ = "0.1.0"

@@ -7,10 +7,14 @@
     tree = blueprint.instantiate(blackboard=None, context=None, clock=None)
     status = tree.tick_once()
 
-Checks are small functions, one idea each (``node_checks``, ``subtree_checks``,
-``brain_checks``, ``drive_checks``); every walk is iterative, so a tree 10 000 levels deep
-checks and builds without RecursionError (ticking it raises Python's recursion limit to fit, see
-:mod:`mdrlbt.bt.tree`).
+It owns every rule a tree file is checked against before anything runs, and the build:
+the document checks, small functions of one idea each (``node_checks``, ``subtree_checks``,
+``brain_checks``, ``drive_checks``, ``loop_checks``, ``memory_checks``); the checks against
+the tree's scenario that need no MuJoCo (``scenario_checks``, ``scenario_needs``); the JSON
+Schema of the YAML form (``schema``); and the Blueprint (``build``, ``blueprint``), whose
+node plans keep where each node is written. Every walk is iterative, so a tree 10 000
+levels deep checks and builds without RecursionError (ticking it raises Python's recursion
+limit to fit, see :mod:`mdrlbt.bt.tree`).
 """
 
 from __future__ import annotations
