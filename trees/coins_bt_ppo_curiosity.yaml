@@ -14,8 +14,10 @@ brains:
       batch_size: 256
       buffer_size: 4096
       learning_rate: 3.0e-4
+      beta: 5.0e-3                # pinned: the settings this tree was tuned with
       num_epoch: 3
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    time_horizon: null            # pinned: no cut inside the rollout buffer, as tuned
     reward_signals:
       extrinsic: {gamma: 0.99}
       curiosity: {strength: 0.02, gamma: 0.99, encoding_size: 64}

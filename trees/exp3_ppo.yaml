@@ -24,8 +24,10 @@ brains:
       batch_size: 1024
       buffer_size: 16384
       learning_rate: 3.0e-4
+      beta: 5.0e-3                # pinned: the settings this tree was tuned with
       num_epoch: 3
     network_settings: {hidden_units: 256, num_layers: 2, normalize: true}
+    time_horizon: null            # pinned: no cut inside the rollout buffer, as tuned
     reward_signals: {extrinsic: {gamma: 0.995}}
 root:
   Learn: {name: mission, brain: agent, goal: complete, success_reward: 1.0,
