@@ -3,7 +3,8 @@
 Layers, bottom first (a module imports only its own package and lower layers; the order is
 written down and checked in ``tests/test_layers.py``): the ground floor ``bt`` (tick
 runtime), ``dsl`` (tree files as text) and ``rl`` (PPO, SAC); ``learning`` and ``sim``;
-``node_kinds``; ``compiler``; the training, evaluation and experiment runs; ``cli``.
+``node_kinds``; ``compiler``; ``testing`` and ``recording`` (recorded episodes, Groot2
+traces, the viewer); the training, evaluation and experiment runs; ``cli``.
 """
 
 __version__ = "0.1.0"

@@ -25,7 +25,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("learning", "sim"),  # learning nodes and brains; MuJoCo scenes and task rules
     ("node_kinds",),  # every node kind a tree may name, gathered from the layers below
     ("compiler",),  # document -> checks (scenario checks too) -> blueprint
-    ("testing",),  # trees built in code, for the tests and the benchmarks
+    ("testing", "recording"),  # trees built in code; recorded episodes, traces, the viewer
     ("training",),  # training runs
     ("train",),  # the training entry points
     ("evaluate",),  # evaluation of a tree or a trained run

@@ -128,6 +128,11 @@ class Blackboard:
         """Keys of entries that hold a value, local and remapped, in creation order."""
         return [k for k, e in self._entries.items() if e.value is not UNSET]
 
+    def entries(self) -> list[tuple[str, Entry]]:
+        """Every entry of this blackboard (set or not, remapped ones too) with its key, in
+        creation order."""
+        return list(self._entries.items())
+
     def as_dict(self) -> dict[str, Any]:
         return {k: e.value for k, e in self._entries.items() if e.value is not UNSET}
 

@@ -22,7 +22,7 @@ from typing import Annotated
 import typer
 
 from mdrlbt import exit_codes
-from mdrlbt.cli import eval_render, experiment, plot, tick, train, tree_commands
+from mdrlbt.cli import eval_render, experiment, plot, recordings, tick, train, tree_commands
 from mdrlbt.cli.messages import print_diagnostics
 
 SCENARIO_HELP = (
@@ -34,7 +34,7 @@ SCENARIO_HELP = (
     "directory."
 )
 
-COMMAND_MODULES = (tree_commands, tick, eval_render, train, plot, experiment)
+COMMAND_MODULES = (tree_commands, tick, eval_render, recordings, train, plot, experiment)
 """In the order ``mdrlbt --help`` lists their commands."""
 
 app = typer.Typer(

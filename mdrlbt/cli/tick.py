@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -103,25 +103,59 @@ def run_ticks(
     blackboard: Blackboard,
     ticks: int,
     period_ms: float,
+    record: Path | None = None,
 ) -> tuple[list[TickRecord], Diagnostic | None]:
     """Tick the main tree ``ticks`` times; the records of the ticks that completed and the
-    diagnostic of the runtime error that stopped the run, if one did."""
+    diagnostic of the runtime error that stopped the run, if one did. With ``record`` the
+    ticks are written there as a recording of one episode (a decision per tick)."""
     from mdrlbt.bt.errors import TickError
     from mdrlbt.bt.ports import ConversionError
     from mdrlbt.bt.tree import ManualClock
 
     clock = ManualClock()
     tree = blueprint.instantiate(blackboard=blackboard, clock=clock, report_origins=True)
+    recorder = None
+    if record is not None:
+        from mdrlbt.recording.tree_recorder import TreeRecorder
+
+        recorder = TreeRecorder(tree)
     records: list[TickRecord] = []
+    problem = None
     for index in range(1, ticks + 1):
         clock.now = (index - 1) * period_ms / 1000.0
+        if recorder is not None:
+            recorder.begin(index - 1)
         try:
             status = tree.tick_once()
         except (TickError, ConversionError) as error:
             failed = TickRecord(index, clock.now, "ERROR")
-            return records, _error_diagnostic(doc, blueprint, tree, failed, error)
+            problem = _error_diagnostic(doc, blueprint, tree, failed, error)
+            break
+        finally:
+            if recorder is not None:
+                recorder.end_decision()
         records.append(TickRecord(index, clock.now, status.name))
-    return records, None
+    if recorder is not None and record is not None:
+        _write_tick_recording(doc, recorder, records, problem, record)
+    return records, problem
+
+
+def _write_tick_recording(
+    doc: TreeDocument,
+    recorder: Any,
+    records: list[TickRecord],
+    problem: Diagnostic | None,
+    out: Path,
+) -> None:
+    from mdrlbt.recording.format import write_recording
+    from mdrlbt.recording.tree_recorder import tick_recording
+
+    recorder.stop()
+    times = [record.seconds for record in records] + ([] if problem is None else [0.0])
+    if problem is not None and len(times) > 1:
+        times[-1] = times[-2]
+    outcome = "error" if problem is not None else (records[-1].status.lower() if records else "")
+    write_recording(tick_recording(doc, doc.path, recorder, times, outcome), out)
 
 
 def _blackboard_entries(entries: list[str]) -> dict[str, object]:
@@ -150,13 +184,24 @@ def tick_command(
     as_json: Annotated[
         bool, typer.Option("--json", help="Print {ticks: [...], diagnostics: [...]}.")
     ] = False,
+    record: Annotated[
+        Path | None,
+        typer.Option(
+            "--record",
+            help="Write the ticks as a recording (one episode, a decision per tick), for "
+            "'mdrlbt trace' and 'mdrlbt view'.",
+        ),
+    ] = None,
 ) -> None:
     """Tick the main tree against a simulated clock; print the root's status after each tick.
 
     The clock starts at 0 s and moves --period-ms after each tick, so Sleep, Delay and
     Timeout run the same way every time. A runtime error stops the run with exit code 2."""
     from mdrlbt.bt.blackboard import Blackboard
+    from mdrlbt.cli.output_files import check_output
 
+    if record is not None:
+        check_output(record, "--record")
     entries = _blackboard_entries(blackboard or [])
     doc, blueprint, diagnostics = prepare_ticks(str(file))
     if doc is None or blueprint is None:
@@ -169,7 +214,7 @@ def tick_command(
     board = Blackboard()
     for key, value in entries.items():
         board.set(key, value)
-    records, problem = run_ticks(doc, blueprint, board, ticks, period_ms)
+    records, problem = run_ticks(doc, blueprint, board, ticks, period_ms, record)
     if as_json:
         found = diagnostics if problem is None else [*diagnostics, problem]
         typer.echo(json.dumps(_tick_report(records, found), indent=2))

@@ -1,7 +1,9 @@
 """A ``TreeDocument`` written as BehaviorTree.CPP v4 XML that reads back identical.
 
 Every node is written as ``<Kind .../>`` (BT.CPP accepts the ID as element name), trees in
-document order with the main tree first, then the brains and the node models. A document
+document order with the main tree first, then the brains and the node models.
+``write_instance_xml`` writes the tree as one instance of it runs, in the layout of
+BehaviorTree.CPP's ``WriteTreeToXML`` (what its ``FileLogger2`` puts in a ``.btlog``). A document
 read from several files is written as one file. Comments are written as ``<!-- ... -->``
 before what they belong to (a file's top-level comments before ``<root>``), a node's
 ``after_comments`` after it, processing instructions as themselves.
@@ -108,9 +110,12 @@ def _write_settings(
     lines.append(f"{pad}</{tag}>")
 
 
-def _write_models(doc: TreeDocument, lines: list[str]) -> None:
+def _write_models(models: dict[str, dict[str, Any]], lines: list[str]) -> None:
+    if not models:
+        lines.append(f"{INDENT}<TreeNodesModel/>")
+        return
     lines.append(f"{INDENT}<TreeNodesModel>")
-    for node_id, model in doc.node_models.items():
+    for node_id, model in models.items():
         extra = list(model.get("attributes", {}).items())
         head = f"{INDENT * 2}<{model['category']}{_attrs([('ID', node_id), *extra])}"
         ports = model.get("ports", {})
@@ -160,7 +165,66 @@ def write_xml(doc: TreeDocument) -> str:
         lines.append(f"{INDENT}</BehaviorTree>")
     if doc.node_models:
         _comments(doc.comments.get("node_models", []), 1, lines)
-        _write_models(doc, lines)
+        _write_models(doc.node_models, lines)
     _comments(doc.comments.get(END_COMMENTS, []), 1, lines)
+    lines.append("</root>")
+    return "\n".join(lines) + "\n"
+
+
+def _instance_pairs(node: NodeDoc, uid: int, path: str) -> tuple[list[tuple[str, str]], str]:
+    """The attributes ``addTreeToXML`` writes for ``node`` (``name`` or a SubTree's ``ID``
+    and ``_fullpath`` first, then ``_uid``, then the node's own), and a SubTree's path."""
+    if node.kind != "SubTree":
+        pairs = [("name", node.attr("name") or node.kind), ("_uid", str(uid))]
+        return pairs + [(k, a.value) for k, a in node.attrs.items() if k != "name"], ""
+    tree_id = node.attr("ID") or ""
+    label = node.attr("name") or f"{tree_id}::{uid}"
+    full_path = f"{path}/{label}" if path else label
+    pairs = [("ID", tree_id), ("_fullpath", full_path), ("_uid", str(uid))]
+    return pairs + [(k, a.value) for k, a in node.attrs.items() if k not in ("ID", "name")], (
+        full_path
+    )
+
+
+def write_instance_xml(doc: TreeDocument, node_models: dict[str, dict[str, Any]]) -> str:
+    """The main tree as one instance of it runs, as BehaviorTree.CPP's ``WriteTreeToXML``
+    writes a tree with its metadata: every SubTree instance as a ``<BehaviorTree ID
+    _fullpath>`` of its own (in the order they are created), every node with its ``name``
+    and its ``_uid`` (numbered from 1 in creation order: depth first, a SubTree's nodes
+    right after the SubTree node, as ``mdrlbt.bt.status_log.uids_in_order``), then
+    ``<TreeNodesModel>`` with ``node_models`` (the document's own models win)."""
+    blocks: list[list[str]] = []
+    uid = 0
+    # (node, path, depth, block) to open, or (None, closing line, 0, block) to close
+    stack: list[tuple[NodeDoc | None, str, int, list[str]]] = []
+
+    def start_instance(tree_id: str, path: str) -> None:
+        block = [f"{INDENT}<BehaviorTree{_attrs([('ID', tree_id), ('_fullpath', path)])}>"]
+        blocks.append(block)
+        stack.append((None, f"{INDENT}</BehaviorTree>", 0, block))
+        stack.append((doc.trees[tree_id], path, 2, block))
+
+    start_instance(doc.main_tree, "")
+    while stack:
+        node, path, depth, block = stack.pop()
+        if node is None:
+            block.append(path)
+            continue
+        uid += 1
+        pad = INDENT * depth
+        pairs, subtree_path = _instance_pairs(node, uid, path)
+        if node.kind == "SubTree":
+            block.append(f"{pad}<SubTree{_attrs(pairs)}/>")
+            start_instance(pairs[0][1], subtree_path)
+        elif not node.children:
+            block.append(f"{pad}<{node.kind}{_attrs(pairs)}/>")
+        else:
+            block.append(f"{pad}<{node.kind}{_attrs(pairs)}>")
+            stack.append((None, f"{pad}</{node.kind}>", 0, block))
+            stack.extend((child, path, depth + 1, block) for child in reversed(node.children))
+    lines = ['<root BTCPP_format="4">']
+    for block in blocks:
+        lines.extend(block)
+    _write_models({**node_models, **doc.node_models}, lines)
     lines.append("</root>")
     return "\n".join(lines) + "\n"

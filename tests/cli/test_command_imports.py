@@ -38,3 +38,25 @@ def test_command_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
         [sys.executable, "-c", RUN_AND_REPORT, *args], capture_output=True, text=True, timeout=60
     )
     assert done.stderr.splitlines()[-1] == "heavy: []"
+
+
+def _heavy_imports(args: list[str]) -> str:
+    done = subprocess.run(
+        [sys.executable, "-c", RUN_AND_REPORT, *args], capture_output=True, text=True, timeout=60
+    )
+    return done.stderr.splitlines()[-1]
+
+
+def test_recording_commands_import_neither_torch_nor_mujoco(tmp_path: Path) -> None:
+    """``tick --record`` writes a recording; ``trace`` and ``view`` read it."""
+    recording = tmp_path / "counter.mdrlrec"
+    counter = str(EXAMPLES / "counter.yaml")
+    assert _heavy_imports(["tick", counter, "--ticks", "3", "--record", str(recording)]) == (
+        "heavy: []"
+    )
+    assert recording.is_file()
+    trace = ["trace", str(recording), "--out", str(tmp_path / "t.btlog")]
+    view = ["view", str(recording), "--out", str(tmp_path / "v.html")]
+    assert _heavy_imports(trace) == "heavy: []"
+    assert _heavy_imports(view) == "heavy: []"
+    assert (tmp_path / "t.btlog").is_file() and (tmp_path / "v.html").is_file()
