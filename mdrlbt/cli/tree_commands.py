@@ -113,6 +113,7 @@ def convert(
 
     The output never replaces a file the tree was read from unless --in-place is given."""
     from mdrlbt.bt.registry import Category
+    from mdrlbt.compiler.tree_nodes_model import declared_models, without_generated_models
     from mdrlbt.dsl.convert import write_document
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.dsl.loader import tree_format
@@ -143,9 +144,14 @@ def convert(
                 f"{target.upper()} into it",
                 param_hint="--to",
             )
+    registry = default_registry()
+    if target == "xml":
+        models = declared_models(doc, registry)
+    else:
+        doc, models = without_generated_models(doc, registry), None
     try:
-        decorators = default_registry().names_of(Category.DECORATOR)
-        text = write_document(doc, target, decorators)
+        decorators = registry.names_of(Category.DECORATOR)
+        text = write_document(doc, target, decorators, models)
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     if out is None:

@@ -133,8 +133,10 @@ def _write_models(models: dict[str, dict[str, Any]], lines: list[str]) -> None:
     lines.append(f"{INDENT}</TreeNodesModel>")
 
 
-def write_xml(doc: TreeDocument) -> str:
-    """The document as XML text; ``BrainWriteError`` if a brain holds what XML cannot."""
+def write_xml(doc: TreeDocument, models: dict[str, dict[str, Any]] | None = None) -> str:
+    """The document as XML text; ``BrainWriteError`` if a brain holds what XML cannot.
+    ``models``: node models written after the file's own (``doc.node_models``), in the
+    same shape (the declarations of the kinds BehaviorTree.CPP lacks)."""
     root_attrs = [
         ("BTCPP_format", "4"),
         ("main_tree_to_execute", doc.main_tree),
@@ -163,9 +165,10 @@ def write_xml(doc: TreeDocument) -> str:
         lines.append(f'{INDENT}<BehaviorTree ID="{xml_attr_text(tree_id)}">')
         _write_node(tree, 2, lines)
         lines.append(f"{INDENT}</BehaviorTree>")
-    if doc.node_models:
+    extra = {kind: model for kind, model in (models or {}).items() if kind not in doc.node_models}
+    if doc.node_models or extra:
         _comments(doc.comments.get("node_models", []), 1, lines)
-        _write_models(doc.node_models, lines)
+        _write_models({**doc.node_models, **extra}, lines)
     _comments(doc.comments.get(END_COMMENTS, []), 1, lines)
     lines.append("</root>")
     return "\n".join(lines) + "\n"

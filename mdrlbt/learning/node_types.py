@@ -19,6 +19,13 @@ LEARNING_MODES = ("step", "order")
 REWARD_MODES = ("sum", "discounted")
 
 _BRAIN = PortSpec("brain", str, description="Name of the brain (policy) this node uses.")
+_BRAIN_FILE = PortSpec(
+    "brain_file",
+    str,
+    default="",
+    description="The brain's ONNX file, relative to the tree file, for a program that runs "
+    "the exported tree (mdrlbt export writes it); mdrlbt runs the brain named by 'brain'.",
+)
 
 REWARD_PORTS = (
     ("success_reward", "Reward on success", 1.0),
@@ -38,6 +45,7 @@ LEARN = NodeType(
     Category.ACTION,
     (
         _BRAIN,
+        _BRAIN_FILE,
         PortSpec(
             "goal",
             str,
@@ -80,6 +88,7 @@ def _composite(name: str, description: str) -> NodeType:
         Category.CONTROL,
         (
             _BRAIN,
+            _BRAIN_FILE,
             PortSpec(
                 "mode",
                 str,

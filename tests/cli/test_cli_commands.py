@@ -12,8 +12,10 @@ from typer.testing import CliRunner
 
 from mdrlbt import cli
 from mdrlbt.cli import tree_commands
+from mdrlbt.compiler.tree_nodes_model import declared_models
 from mdrlbt.dsl.convert import write_document
 from mdrlbt.dsl.loader import load_document
+from mdrlbt.node_kinds import default_registry
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "trees" / "examples"
 runner = CliRunner()
@@ -85,7 +87,9 @@ def test_convert_prints_the_converted_document(fmt: str) -> None:
     source = EXAMPLES / "option_sac.yaml"
     result = runner.invoke(cli.app, ["convert", str(source), "--to", fmt])
     assert result.exit_code == 0
-    assert result.stdout == write_document(load_document(str(source)), fmt)
+    doc = load_document(str(source))
+    models = declared_models(doc, default_registry()) if fmt == "xml" else None
+    assert result.stdout == write_document(doc, fmt, models=models)
 
 
 def test_convert_takes_the_format_from_the_output_name(tmp_path: Path) -> None:
