@@ -20,7 +20,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "mdrlbt"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("exit_codes", "intervals", "output_paths"),  # the standard library only
+    ("exit_codes", "intervals", "output_paths", "package_data"),  # the standard library only
     ("bt", "dsl", "rl"),  # the ground floor: the tick runtime, tree files as text, PPO/SAC
     ("learning", "sim"),  # learning nodes and brains; MuJoCo scenes and task rules
     ("node_kinds",),  # every node kind a tree may name, gathered from the layers below

@@ -16,6 +16,7 @@ from typing import Annotated, Any
 import typer
 
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.builtin_commands import tree_path
 from mdrlbt.cli.limits import SEED_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 
@@ -77,7 +78,9 @@ def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], Non
 
 
 def eval_command(
-    tree: Annotated[Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN")],
+    tree: Annotated[
+        Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN", callback=tree_path)
+    ],
     episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
     seed: Annotated[
         int, typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw.")
@@ -138,7 +141,9 @@ def eval_command(
 
 
 def render_command(
-    tree: Annotated[Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN")],
+    tree: Annotated[
+        Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN", callback=tree_path)
+    ],
     out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("episode.gif"),
     seed: Annotated[
         int,

@@ -16,11 +16,14 @@ import typer
 
 from mdrlbt import exit_codes
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.builtin_commands import tree_path
 from mdrlbt.cli.messages import exit_invalid, refuse
 
 
 def experiment_command(
-    table: Annotated[Path, typer.Argument(help="A table file (experiments/table1.yaml).")],
+    table: Annotated[
+        Path, typer.Argument(help="A table file (experiments/table1.yaml).", callback=tree_path)
+    ],
     budget_scale: Annotated[
         float,
         typer.Option("--budget-scale", min=0.0, help="Multiply every row's training steps."),

@@ -22,7 +22,16 @@ from typing import Annotated
 import typer
 
 from mdrlbt import exit_codes
-from mdrlbt.cli import eval_render, experiment, plot, recordings, tick, train, tree_commands
+from mdrlbt.cli import (
+    builtin_commands,
+    eval_render,
+    experiment,
+    plot,
+    recordings,
+    tick,
+    train,
+    tree_commands,
+)
 from mdrlbt.cli.messages import print_diagnostics
 
 SCENARIO_HELP = (
@@ -34,7 +43,16 @@ SCENARIO_HELP = (
     "directory."
 )
 
-COMMAND_MODULES = (tree_commands, tick, eval_render, recordings, train, plot, experiment)
+COMMAND_MODULES = (
+    tree_commands,
+    tick,
+    eval_render,
+    recordings,
+    train,
+    plot,
+    experiment,
+    builtin_commands,
+)
 """In the order ``mdrlbt --help`` lists their commands."""
 
 app = typer.Typer(

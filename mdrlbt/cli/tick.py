@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from mdrlbt import exit_codes
+from mdrlbt.cli.builtin_commands import tree_path
 from mdrlbt.cli.messages import exit_invalid, print_diagnostics
 from mdrlbt.dsl.diagnostics import Diagnostic
 
@@ -171,7 +172,7 @@ def _blackboard_entries(entries: list[str]) -> dict[str, object]:
 
 
 def tick_command(
-    file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.")],
+    file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.", callback=tree_path)],
     ticks: Annotated[int, typer.Option("--ticks", min=1, help="How many ticks.")] = 1,
     period_ms: Annotated[
         float,

@@ -21,6 +21,7 @@ import typer
 
 from mdrlbt import exit_codes
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
+from mdrlbt.cli.builtin_commands import tree_path
 from mdrlbt.cli.limits import SEED_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 
@@ -112,7 +113,9 @@ def _display() -> RichProgress:
 def train_command(
     tree: Annotated[
         Path | None,
-        typer.Argument(help="A tree file (default: trees/exp1_bt_ppo.yaml, short budget)."),
+        typer.Argument(
+            help="A tree file (default: trees/exp1_bt_ppo.yaml, short budget).", callback=tree_path
+        ),
     ] = None,
     steps: Annotated[
         int | None,

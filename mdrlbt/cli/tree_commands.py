@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from mdrlbt import exit_codes
-from mdrlbt.cli.messages import exit_invalid, print_diagnostics
+from mdrlbt.cli.builtin_commands import is_builtin, tree_path, tree_paths
+from mdrlbt.cli.messages import exit_invalid, print_diagnostics, refuse
 from mdrlbt.cli.output_files import check_output, same_file, write_output
 
 if TYPE_CHECKING:
@@ -53,7 +54,10 @@ def _file_diagnostics(path: str) -> list[Diagnostic]:
 
 
 def validate(
-    files: Annotated[list[Path], typer.Argument(help="Tree files (.yaml, .yml, .xml).")],
+    files: Annotated[
+        list[Path],
+        typer.Argument(help="Tree files (.yaml, .yml, .xml).", callback=tree_paths),
+    ],
     output: Annotated[
         OutputFormat, typer.Option("--format", help="text: file:line:col lines; json: a list.")
     ] = OutputFormat.TEXT,
@@ -78,7 +82,7 @@ def validate(
 
 
 def show(
-    file: Annotated[Path, typer.Argument(help="A tree file.")],
+    file: Annotated[Path, typer.Argument(help="A tree file.", callback=tree_path)],
     dot: Annotated[Path | None, typer.Option("--dot", help="Also write Graphviz DOT here.")] = None,
 ) -> None:
     """Draw the tree in the terminal, learning nodes highlighted with their brain."""
@@ -97,7 +101,7 @@ def show(
 
 
 def convert(
-    file: Annotated[Path, typer.Argument(help="A tree file.")],
+    file: Annotated[Path, typer.Argument(help="A tree file.", callback=tree_path)],
     to: Annotated[
         TreeFormat | None, typer.Option("--to", help="Target format (default: from -o).")
     ] = None,
@@ -119,6 +123,8 @@ def convert(
     from mdrlbt.dsl.loader import tree_format
     from mdrlbt.node_kinds import default_registry
 
+    if in_place and is_builtin(file):
+        refuse("convert", f"{file} is a built-in tree; copy it first (mdrlbt init {file.stem})")
     if in_place and out is None:
         out = file
     target = to.value if to is not None else tree_format(str(out)) if out is not None else None

@@ -13,10 +13,12 @@ from pathlib import Path
 
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
 from mdrlbt.dsl.names import choices_hint
+from mdrlbt.package_data import scenarios_dir
 from mdrlbt.sim.task_config import TaskConfig
 from mdrlbt.sim.task_loader import OBSERVATION_GROUPS, load_task
 
-SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
+SCENARIOS_DIR = scenarios_dir()
+"""The built-in scenarios: the checkout's folder, or an installed wheel's package data."""
 ACTION_SPACES = ("move4", "thrust_turn")
 ACTION_SHAPES = {"move4": (True, 4), "thrust_turn": (False, 2)}
 """Each action space as (discrete, size), for estimates made without the simulator (the

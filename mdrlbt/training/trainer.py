@@ -34,6 +34,7 @@ from mdrlbt.learning.checkpoints import (
     trainer_state,
 )
 from mdrlbt.learning.session import Session
+from mdrlbt.package_data import trees_dir
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.budget import budget_warnings, follow_budget, run_budget
 from mdrlbt.training.hints import BrainColumns, HintWatch
@@ -52,7 +53,7 @@ from mdrlbt.training.run_dir import (
 from mdrlbt.training.setup import Prepared, prepare, run_task_file, start_session
 from mdrlbt.training.truncate import truncate_metrics
 
-DEFAULT_TREE = Path(__file__).resolve().parents[2] / "trees" / "exp1_bt_ppo.yaml"
+DEFAULT_TREE = trees_dir() / "exp1_bt_ppo.yaml"
 DEFAULT_N_ENVS = 32
 DEFAULT_CHECKPOINT_EVERY = 100_000
 DEFAULT_LOG_EVERY = 10_000

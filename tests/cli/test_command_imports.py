@@ -1,5 +1,6 @@
-"""Each logic command runs without loading torch, mujoco or gymnasium (they take seconds to
-import): every command runs in a fresh interpreter that reports what it imported."""
+"""Each logic command runs without loading torch, mujoco, gymnasium or onnx (they take
+seconds to import): every command runs in a fresh interpreter that reports what it
+imported."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "trees" / "examples"
-HEAVY = ("torch", "mujoco", "gymnasium")
+HEAVY = ("torch", "mujoco", "gymnasium", "onnx", "onnxruntime")
 RUN_AND_REPORT = (
     "import sys\n"
     "from mdrlbt import cli\n"
@@ -30,12 +31,20 @@ RUN_AND_REPORT = (
         ["convert", str(EXAMPLES / "counter.yaml"), "--to", "xml"],
         ["schema"],
         ["tick", str(EXAMPLES / "counter.yaml"), "--ticks", "2"],
+        ["scenarios"],
+        ["init", "fire_rescue_1", "--to", "{tmp}"],
+        ["validate", "trees/exp1_bt.yaml"],
     ],
     ids=lambda args: args[0],
 )
-def test_command_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
+def test_command_imports_neither_torch_nor_mujoco(args: list[str], tmp_path: Path) -> None:
+    args = [arg.replace("{tmp}", str(tmp_path)) for arg in args]
     done = subprocess.run(
-        [sys.executable, "-c", RUN_AND_REPORT, *args], capture_output=True, text=True, timeout=60
+        [sys.executable, "-c", RUN_AND_REPORT, *args],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=tmp_path,  # a built-in tree found by its checkout path from elsewhere
     )
     assert done.stderr.splitlines()[-1] == "heavy: []"
 
