@@ -52,36 +52,12 @@ def tree_nodes(tree: Tree, registry: Registry) -> list[NodeInfo]:
     return table
 
 
-def node_models(doc: TreeDocument, registry: Registry) -> dict[str, dict[str, Any]]:
-    """``<TreeNodesModel>`` entries for the kinds the tree uses that BehaviorTree.CPP does
-    not know (learning and scenario nodes, custom nodes), so Groot2 shows them as the
-    custom nodes they are."""
-    from mdrlbt.bt.builtin_types import BUILTIN_TYPES
-    from mdrlbt.bt.registry import REQUIRED
-
-    builtin = {node_type.name for node_type in BUILTIN_TYPES}
-    models: dict[str, dict[str, Any]] = {}
-    for node in doc.walk_expanded():
-        node_type = registry.get(node.kind)
-        if node_type is None or node.kind in builtin or node.kind in models:
-            continue
-        ports = {}
-        for port in node_type.ports:
-            spec: dict[str, str] = {"direction": str(port.direction)}
-            spec["type"] = getattr(port.type, "__name__", str(port.type))
-            if port.default is not REQUIRED and port.default is not None:
-                spec["default"] = str(port.default)
-            if port.description:
-                spec["description"] = port.description
-            ports[port.name] = spec
-        models[node.kind] = {"category": str(node_type.category), "ports": ports}
-    return models
-
-
 def tree_xml(doc: TreeDocument, registry: Registry) -> str:
+    from mdrlbt.compiler.tree_nodes_model import declared_models
     from mdrlbt.dsl.xml_writer import write_instance_xml
 
-    return write_instance_xml(doc, node_models(doc, registry))
+    # the kinds BehaviorTree.CPP lacks, as every XML file of this tool declares them
+    return write_instance_xml(doc, declared_models(doc, registry))
 
 
 def now_us() -> int:
