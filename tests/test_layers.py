@@ -31,6 +31,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("evaluate",),  # evaluation of a tree or a trained run
     ("render", "report"),  # an episode drawn as a GIF; tables and figures of an evaluation
     ("experiment",),  # results tables: train and evaluate every row
+    ("export",),  # trained runs as ONNX brains, BehaviorTree.CPP XML and a manifest
     ("cli",),  # the commands
 )
 """Bottom first. A module may import its own package and those of lower layers; packages of

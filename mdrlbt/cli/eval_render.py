@@ -27,7 +27,7 @@ TREE_OR_RUN_HELP = (
 CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
 
 
-def _target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path | None]:
+def run_target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path | None]:
     """TREE_OR_RUN and ``--checkpoint`` as (tree file or run directory, checkpoint file)."""
     from mdrlbt.training.run_dir import CONFIG_FILE, RunDirError, choose_checkpoint
 
@@ -112,7 +112,7 @@ def eval_command(
     from mdrlbt.training.run_dir import RunDirError
 
     _check_output("eval", plot, "--plot")
-    path, chosen = _target("eval", tree, checkpoint)
+    path, chosen = run_target("eval", tree, checkpoint)
     copies = copies_for(episodes, envs)
     try:
         run = prepare(path, copies, seed, deterministic=not stochastic, checkpoint=chosen)
@@ -160,7 +160,7 @@ def render_command(
     from mdrlbt.training.run_dir import RunDirError
 
     _check_output("render", out, "--out")
-    path, chosen = _target("render", tree, checkpoint)
+    path, chosen = run_target("render", tree, checkpoint)
     try:
         trace, renderer = render_episode(path, out, seed, chosen)
     except DiagnosticError as error:

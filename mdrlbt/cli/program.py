@@ -26,6 +26,7 @@ from mdrlbt.cli import (
     builtin_commands,
     eval_render,
     experiment,
+    export,
     plot,
     recordings,
     tick,
@@ -51,6 +52,7 @@ COMMAND_MODULES = (
     train,
     plot,
     experiment,
+    export,
     builtin_commands,
 )
 """In the order ``mdrlbt --help`` lists their commands."""

@@ -66,6 +66,13 @@ class SquashedGaussianActor(nn.Module):
         return NumpyMLP(layers, "relu" if relu else "tanh", 2 * self.action_size)
 
 
+def numpy_sequential(body: nn.Sequential, activation: str) -> NumpyMLP:
+    """An ``mlp`` as numpy views of its live parameters (see ``NumpyMLP``)."""
+    linears = [m for m in body if isinstance(m, nn.Linear)]
+    layers = [(m.weight.detach().numpy().T, m.bias.detach().numpy()) for m in linears]
+    return NumpyMLP(layers, activation, linears[-1].out_features)
+
+
 class EnsembleLinear(nn.Module):
     """``members`` independent linear layers applied as one batched matmul."""
 

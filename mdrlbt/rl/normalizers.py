@@ -46,6 +46,16 @@ class RunningNormalizer:
         self._shift = self.mean.astype(np.float32)
         self._scale = (1.0 / np.sqrt(self.var + self.epsilon)).astype(np.float32)
 
+    @property
+    def shift(self) -> np.ndarray:
+        """What ``normalize`` subtracts (float32, the mean)."""
+        return self._shift
+
+    @property
+    def scale(self) -> np.ndarray:
+        """What ``normalize`` multiplies by after (float32, ``1 / sqrt(var + epsilon)``)."""
+        return self._scale
+
     def merge_from(self, other: RunningNormalizer) -> None:
         self.merge(other.count, other.mean, other.m2)
 

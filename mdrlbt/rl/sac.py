@@ -12,20 +12,20 @@ Actions live in [-1, 1]; the driver maps them onto the environment's bounds.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import torch
 
 from mdrlbt.rl.config import BrainSettings
+from mdrlbt.rl.inference import (
+    Head,
+    InferencePolicy,
+    dense_layers,
+    normalization_of,
+    numpy_mlp_activation,
+)
 from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
-from mdrlbt.rl.sampling import (
-    LOG_STD_MAX,
-    LOG_STD_MIN,
-    ActionNoise,
-    squashed_gaussian_sample,
-)
+from mdrlbt.rl.sampling import ActionNoise, numpy_squashed_gaussian, squashed_gaussian_sample
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 
@@ -68,7 +68,19 @@ class SAC(OffPolicyLearner):
             normal = torch.randn(mean.shape, generator=self.generator).numpy()
         else:
             normal = noise.normal(mean.shape).astype(np.float32)
-        return Decision(*_numpy_squashed_gaussian(mean, log_std, normal))
+        return Decision(*numpy_squashed_gaussian(mean, log_std, normal))
+
+    def inference_policy(self) -> InferencePolicy:
+        """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
+        size = self.space.size
+        return InferencePolicy(
+            self.obs_size,
+            size,
+            Head.SQUASHED_GAUSSIAN,
+            dense_layers(self.numpy_actor.layers, 2 * size),
+            numpy_mlp_activation(self.numpy_actor),
+            normalization_of(self.normalizer),
+        )
 
     def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         mean, log_std = self.actor(batch.obs)
@@ -93,18 +105,3 @@ class SAC(OffPolicyLearner):
         actor_loss = (alpha * log_pi - q_pi).mean()
         statistics = {"q_mean": q.detach().mean(), "entropy": -log_pi.detach().mean()}
         return self.apply_losses(alpha_loss, critic_loss, actor_loss, alpha, statistics)
-
-
-_HALF_LOG_2PI = np.float32(0.5 * math.log(2.0 * math.pi))
-_LOG_2 = np.float32(math.log(2.0))
-
-
-def _numpy_squashed_gaussian(
-    mean: np.ndarray, log_std: np.ndarray, noise: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """``squashed_gaussian_sample`` in numpy, given its standard normal ``noise``."""
-    log_std = np.clip(log_std, LOG_STD_MIN, LOG_STD_MAX)
-    pre_tanh = mean + noise * np.exp(log_std)
-    log_prob = (-0.5 * noise * noise - log_std - _HALF_LOG_2PI).sum(-1)
-    correction = 2.0 * (_LOG_2 - pre_tanh - np.logaddexp(0.0, -2.0 * pre_tanh))
-    return np.tanh(pre_tanh), log_prob - correction.sum(-1)

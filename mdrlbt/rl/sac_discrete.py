@@ -17,7 +17,8 @@ import numpy as np
 import torch
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.networks import TwinCritic, mlp
+from mdrlbt.rl.inference import Head, InferencePolicy, dense_layers, normalization_of
+from mdrlbt.rl.networks import TwinCritic, mlp, numpy_sequential
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import (
     ActionNoise,
@@ -58,6 +59,19 @@ class DiscreteSAC(OffPolicyLearner):
                 actions = gumbel_max_sample(logits, self.generator, noise)
             log_probs = categorical_log_prob(torch.log_softmax(logits, -1), actions)
         return Decision(actions.numpy(), log_probs.numpy())
+
+    def inference_policy(self) -> InferencePolicy:
+        """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
+        activation = self.settings.network_settings.activation
+        body = numpy_sequential(self.actor, activation)
+        return InferencePolicy(
+            self.obs_size,
+            self.space.size,
+            Head.CATEGORICAL,
+            dense_layers(body.layers, self.space.size),
+            activation,
+            normalization_of(self.normalizer),
+        )
 
     def _policy(
         self, obs: torch.Tensor, mask: torch.Tensor | None

@@ -121,3 +121,18 @@ def numpy_gaussian_log_prob(
 ) -> np.ndarray:
     z = (actions - mean) * np.exp(-log_std)
     return (-0.5 * z * z - log_std - np.float32(_HALF_LOG_2PI)).sum(-1)
+
+
+_NUMPY_HALF_LOG_2PI = np.float32(_HALF_LOG_2PI)
+_NUMPY_LOG_2 = np.float32(math.log(2.0))
+
+
+def numpy_squashed_gaussian(
+    mean: np.ndarray, log_std: np.ndarray, noise: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``squashed_gaussian_sample`` in numpy, given its standard normal ``noise``."""
+    log_std = np.clip(log_std, LOG_STD_MIN, LOG_STD_MAX)
+    pre_tanh = mean + noise * np.exp(log_std)
+    log_prob = (-0.5 * noise * noise - log_std - _NUMPY_HALF_LOG_2PI).sum(-1)
+    correction = 2.0 * (_NUMPY_LOG_2 - pre_tanh - np.logaddexp(0.0, -2.0 * pre_tanh))
+    return np.tanh(pre_tanh), log_prob - correction.sum(-1)
