@@ -16,9 +16,7 @@ from mdrlbt.cli.messages import exit_invalid, refuse
 
 def export_command(
     run: Annotated[Path, typer.Argument(help="A training run directory.", metavar="RUN")],
-    out: Annotated[
-        Path, typer.Option("--out", "-o", help="The folder to write (new, or empty).")
-    ],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The folder to write (new, or empty).")],
     checkpoint: Annotated[
         str | None, typer.Option("--checkpoint", metavar="STEP|FILE", help=CHECKPOINT_HELP)
     ] = None,
