@@ -44,6 +44,10 @@ Ticker = Callable[[npt.NDArray[np.intp]], npt.NDArray[np.int8]]
 """Ticks the trees of the given copies once; returns every copy's last root status."""
 Restart = Callable[[npt.NDArray[np.intp]], None]
 """Makes the trees of the given copies start afresh (their world rows are reset after)."""
+ActingFactory = Callable[[str, Any], Any]
+"""Given a trained brain's name and the brain (its learner restored from the checkpoint),
+what acts for it instead of the learner: anything with the learners' ``act`` (an exported
+brain run by onnxruntime, ``mdrlbt.export.onnx_backend``)."""
 
 
 class DecisionSource(Protocol):
@@ -299,13 +303,19 @@ class PreparedRun:
 
 
 def prepare(
-    path: str, envs: int, seed: int, deterministic: bool = True, checkpoint: Path | None = None
+    path: str,
+    envs: int,
+    seed: int,
+    deterministic: bool = True,
+    checkpoint: Path | None = None,
+    acting: ActingFactory | None = None,
 ) -> PreparedRun:
     """Load ``path`` (a tree file, or a training run directory through the trainer's
     ``load_trained`` at its latest checkpoint or ``checkpoint``; its policies act greedily
-    unless ``deterministic`` is false) and build its world of ``envs`` copies."""
+    unless ``deterministic`` is false, each through ``acting`` when given) and build its
+    world of ``envs`` copies."""
     if Path(path).is_dir():
-        return _prepare_run_directory(path, envs, seed, deterministic, checkpoint)
+        return _prepare_run_directory(path, envs, seed, deterministic, checkpoint, acting)
     from mdrlbt.compiler.scenario_checks import scenario_task_file
     from mdrlbt.sim.navigator import Navigator
     from mdrlbt.sim.nodes import TreeContext
@@ -332,7 +342,12 @@ def prepare(
 
 
 def _prepare_run_directory(
-    path: str, envs: int, seed: int, deterministic: bool, checkpoint: Path | None
+    path: str,
+    envs: int,
+    seed: int,
+    deterministic: bool,
+    checkpoint: Path | None,
+    acting: ActingFactory | None,
 ) -> PreparedRun:
     """A trained run: ``mdrlbt.train.load_trained(path, envs, seed)`` is expected to return a
     ``PreparedRun`` whose loop ticks with the learning ``ControlLoop`` (brains frozen)."""
@@ -350,7 +365,7 @@ def _prepare_run_directory(
                 )
             ]
         ) from None
-    prepared: PreparedRun = load_trained(path, envs, seed, deterministic, checkpoint)
+    prepared: PreparedRun = load_trained(path, envs, seed, deterministic, checkpoint, acting)
     return prepared
 
 
@@ -367,12 +382,13 @@ def evaluate(
     on_progress: Callable[[int], None] | None = None,
     first_episode: int = 0,
     deterministic: bool = True,
+    acting: ActingFactory | None = None,
 ) -> tuple[EvalSummary, EpisodeLog]:
     """Evaluate the tree at ``path`` on exactly ``episodes`` episodes, those numbered from
     ``first_episode`` on; a trained run's policies act greedily unless ``deterministic`` is
-    false."""
+    false, each through ``acting`` when given."""
     copies = copies_for(episodes, envs)
-    run = prepare(path, copies, seed, deterministic)
+    run = prepare(path, copies, seed, deterministic, acting=acting)
     log = run.loop.run(episodes, on_progress, first_episode)
     summary = EvalSummary.of(
         log, path, run.scenario, copies, seed, not deterministic, first_episode

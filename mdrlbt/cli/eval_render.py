@@ -10,6 +10,7 @@ before the episodes run.
 from __future__ import annotations
 
 from collections.abc import Callable
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -25,6 +26,11 @@ TREE_OR_RUN_HELP = (
     "(RUN/checkpoints/step_*.pt)."
 )
 CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
+
+
+class Backend(StrEnum):
+    TORCH = "torch"
+    ONNX = "onnx"
 
 
 def run_target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, Path | None]:
@@ -99,6 +105,14 @@ def eval_command(
     checkpoint: Annotated[
         str | None, typer.Option("--checkpoint", metavar="STEP|FILE", help=CHECKPOINT_HELP)
     ] = None,
+    backend: Annotated[
+        Backend,
+        typer.Option(
+            "--backend",
+            help="What runs a trained run's brains: torch (the learners) or onnx (each "
+            "brain's exported model, as mdrlbt export writes it, in onnxruntime).",
+        ),
+    ] = Backend.TORCH,
 ) -> None:
     """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
     and time and the completion rate."""
@@ -113,9 +127,18 @@ def eval_command(
 
     _check_output("eval", plot, "--plot")
     path, chosen = run_target("eval", tree, checkpoint)
+    acting = None
+    if backend is Backend.ONNX:
+        if not Path(path).is_dir():
+            refuse("eval", f"--backend onnx runs a trained run's brains, and {path} is no run")
+        from mdrlbt.export.onnx_backend import onnx_acting
+
+        acting = onnx_acting(path)
     copies = copies_for(episodes, envs)
     try:
-        run = prepare(path, copies, seed, deterministic=not stochastic, checkpoint=chosen)
+        run = prepare(
+            path, copies, seed, deterministic=not stochastic, checkpoint=chosen, acting=acting
+        )
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     except (CheckpointError, RunDirError) as error:

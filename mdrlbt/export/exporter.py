@@ -23,7 +23,7 @@ from mdrlbt.export.tree_file import (
     exported_document,
     tree_xml,
 )
-from mdrlbt.learning.brain import BrainKind
+from mdrlbt.learning.brain import Brain, BrainKind
 from mdrlbt.sim.scenario_catalog import is_scenario_path
 
 TREE_FILE = "tree.xml"
@@ -56,6 +56,17 @@ def _copy_scenario(task_file: Path, out: Path) -> None:
     shutil.copyfile(task_file.parent / scene, target / scene)
 
 
+def brain_model(name: str, brain: Brain, run_name: str) -> Any:
+    """The ONNX model of one trained brain: what ``export`` writes as ``NAME.onnx`` and
+    what ``eval --backend onnx`` runs."""
+    return onnx_graph.build_model(
+        brain.learner.inference_policy(),
+        name,
+        doc=f"brain {name} of mdrlbt run {run_name}",
+        metadata={"mdrlbt.brain": name, "mdrlbt.algorithm": brain.settings.algorithm},
+    )
+
+
 def export_run(run_dir: Path, out: Path, checkpoint: Path | None = None) -> Exported:
     """Write the run's export into ``out`` (an empty or new folder: the caller checks)."""
     from mdrlbt.export.trained_brains import load_brains
@@ -78,14 +89,8 @@ def export_run(run_dir: Path, out: Path, checkpoint: Path | None = None) -> Expo
                 f"brain {name!r}: its groups give {observations['size']} observations, "
                 f"its network takes {policy.obs_size}"
             )
-        model = onnx_graph.build_model(
-            policy,
-            name,
-            doc=f"brain {name} of mdrlbt run {run_dir.name}",
-            metadata={"mdrlbt.brain": name, "mdrlbt.algorithm": brain.settings.algorithm},
-        )
         path = out / brain_file_name(name)
-        path.write_bytes(model.SerializeToString())
+        path.write_bytes(brain_model(name, brain, run_dir.name).SerializeToString())
         files.append(path)
         brains[name] = {
             "file": path.name,

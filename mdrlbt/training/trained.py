@@ -30,24 +30,31 @@ class TrainedRun:
     tree_path: Path
     checkpoint: Path
 
-    def session(self, n_envs: int, seed: int, deterministic: bool = True) -> Session:
-        """A session whose brains act from the trained weights and never learn."""
+    def session(
+        self, n_envs: int, seed: int, deterministic: bool = True, acting: Any = None
+    ) -> Session:
+        """A session whose brains act from the trained weights and never learn (through
+        ``acting(name, brain)`` when given: ``mdrlbt.evaluate.ActingFactory``)."""
         prepared = prepare(self.tree_path, n_envs, seed, run_task_file(self.config))
         session = start_session(prepared, seed)
         restore_brains(read_checkpoint(self.checkpoint), session.brains, self.checkpoint, False)
         world = prepared.sim.world
-        for index, brain in enumerate(session.brains.values()):
+        for index, (name, brain) in enumerate(session.brains.items()):
+            if acting is not None:
+                brain.learner = acting(name, brain)
             brain.learning = False
             brain.deterministic = deterministic
             brain.action_noise = EpisodeActionNoise(world, index).rows
         return session
 
-    def prepared_run(self, envs: int, seed: int, deterministic: bool = True) -> Any:
+    def prepared_run(
+        self, envs: int, seed: int, deterministic: bool = True, acting: Any = None
+    ) -> Any:
         """The run as ``mdrlbt.evaluate`` measures trees: a ``PreparedRun`` whose loop ticks
         with the learning ``ControlLoop`` (brains answer, never learn)."""
         from mdrlbt.evaluate import EvalLoop, PreparedRun
 
-        session = self.session(envs, seed, deterministic)
+        session = self.session(envs, seed, deterministic, acting)
         runner, ledger = session.runner, session.runtime.ledger
 
         def restart(copies: np.ndarray) -> None:
@@ -77,8 +84,9 @@ def load_trained(
     seed: int,
     deterministic: bool = True,
     checkpoint: str | Path | None = None,
+    acting: Any = None,
 ) -> Any:
     """What ``mdrlbt.evaluate`` calls for a run directory: its ``PreparedRun`` of ``envs``
     copies at its latest checkpoint (or ``checkpoint``), greedy by default
-    (``deterministic=False`` samples from the policies)."""
-    return load_run(run_dir, checkpoint).prepared_run(envs, seed, deterministic)
+    (``deterministic=False`` samples from the policies), acting through ``acting``."""
+    return load_run(run_dir, checkpoint).prepared_run(envs, seed, deterministic, acting)

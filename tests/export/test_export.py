@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import torch
 from btcpp_stand_ins import load_in_btcpp
-from trained_runs import recorded_observations, train_runs
+from trained_runs import recorded_observations
 from typer.testing import CliRunner
 
 from mdrlbt import cli
@@ -49,18 +49,6 @@ ML_AGENTS_OUTPUTS = {
         "deterministic_continuous_actions",
     ],
 }
-
-
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    root = tmp_path_factory.mktemp("export")
-    runs = train_runs(root)
-    folders = {}
-    for name, run in runs.items():
-        folders[name] = root / "out" / name
-        result = runner.invoke(cli.app, ["export", str(run), "--out", str(folders[name])])
-        assert result.exit_code == 0, result.output
-    return {"runs": runs, "out": folders}
 
 
 @pytest.fixture(scope="module")
