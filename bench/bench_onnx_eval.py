@@ -6,7 +6,10 @@ PPO's numpy mirror, SAC's torch actor) or through its exported model in onnxrunt
 (``mdrlbt.export.onnx_backend``, the model ``mdrlbt export`` writes). Printed per run: the
 episodes whose score and time are the same under both backends, each backend's mean score
 and time, and the median seconds of playing the episodes (the world and brains are built
-before the clock starts) with their ratio. The machine is shared: run it a few times.
+before the clock starts) with their ratio. Then the acting alone: each brain answering a
+batch of ``--envs`` requests (observations drawn around the normalizer's mean, every
+action allowed), microseconds per batch, learner against onnxruntime. The machine is
+shared: run it a few times.
 
 Run: ``python bench/bench_onnx_eval.py RUN [RUN ...] [--episodes 2000] [--envs 256]
 [--rounds 2]``; without RUN it trains trees/exp1_bt_ppo.yaml and trees/exp1_option_sac.yaml
@@ -25,7 +28,10 @@ from pathlib import Path
 import numpy as np
 
 from mdrlbt.evaluate import copies_for, prepare
+from mdrlbt.export.exporter import brain_model
 from mdrlbt.export.onnx_backend import onnx_acting
+from mdrlbt.export.onnx_policy import OnnxPolicy
+from mdrlbt.export.trained_brains import load_brains
 
 TREES = Path(__file__).resolve().parents[1] / "trees"
 
@@ -36,6 +42,33 @@ def play(run: Path, backend: str, episodes: int, envs: int, seed: int):  # noqa:
     start = time.perf_counter()
     log = prepared.loop.run(episodes)
     return time.perf_counter() - start, log
+
+
+def acting_alone(run: Path, batch: int, calls: int = 2000) -> list[str]:
+    """One line per brain: microseconds per batch of ``batch`` greedy decisions."""
+    lines = []
+    for name, brain in load_brains(run).brains.items():
+        learner = brain.learner
+        onnx = OnnxPolicy(brain_model(name, brain, run.name).SerializeToString())
+        policy = learner.inference_policy()
+        rng = np.random.default_rng(0)
+        shift = 0.0 if policy.normalization is None else policy.normalization.shift
+        obs = (shift + rng.normal(size=(batch, policy.obs_size))).astype(np.float32)
+        mask = np.ones((batch, policy.action_size), dtype=bool) if policy.discrete else None
+        times = {"torch": [], "onnx": []}
+        for _ in range(3):
+            for backend, actor in (("torch", learner), ("onnx", onnx)):
+                start = time.perf_counter()
+                for _ in range(calls):
+                    actor.act(obs, mask, deterministic=True)
+                times[backend].append((time.perf_counter() - start) / calls * 1e6)
+        torch_us, onnx_us = (statistics.median(times[k]) for k in ("torch", "onnx"))
+        kind = f"{brain.settings.algorithm} {'discrete' if policy.discrete else 'continuous'}"
+        lines.append(
+            f"{run.name} | {name} ({kind}) | {batch} | {torch_us:.0f} | {onnx_us:.0f} | "
+            f"{torch_us / onnx_us:.2f}x"
+        )
+    return lines
 
 
 def main() -> None:
@@ -78,6 +111,10 @@ def main() -> None:
             f"{medians['torch']:.1f} | {medians['onnx']:.1f} | "
             f"{medians['torch'] / medians['onnx']:.2f}x"
         )
+    print("run | brain | batch | torch µs | onnx µs | onnx speed")
+    for run in runs:
+        for line in acting_alone(run, args.envs):
+            print(line)
 
 
 if __name__ == "__main__":

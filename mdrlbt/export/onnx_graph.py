@@ -58,8 +58,10 @@ DETERMINISTIC_CONTINUOUS = "deterministic_continuous_actions"
 
 MASKED_LOGITS = "masked_logits"
 """Intermediate values a caller may ask for (``with_outputs``): the discrete head's masked
-logits, its probabilities, and a continuous head's mean and log standard deviation."""
+logits, its probabilities and their logarithms, and a continuous head's mean and log
+standard deviation."""
 ACTION_PROBABILITIES = "action_probabilities"
+ACTION_LOG_PROBABILITIES = "action_log_probabilities"
 ACTION_MEAN = "action_mean"
 ACTION_LOG_STD = "action_log_std"
 BATCH = "batch"
@@ -150,6 +152,7 @@ def _discrete_head(graph: _Graph, logits: str) -> None:
     penalty = graph.node("Mul", [block, graph.constant("mask_logit", np.float32([-MASKED_LOGIT]))])
     masked = graph.node("Sub", [allowed, penalty], MASKED_LOGITS)
     graph.node("Softmax", [masked], ACTION_PROBABILITIES, axis=1)
+    graph.node("LogSoftmax", [masked], ACTION_LOG_PROBABILITIES, axis=1)
     graph.node("ArgMax", [masked], DETERMINISTIC_DISCRETE, axis=1, keepdims=1)
     graph.node("Multinomial", [masked], DISCRETE_ACTIONS, sample_size=1, dtype=7)  # int64
 

@@ -23,7 +23,6 @@ from mdrlbt.rl.sampling import (
     check_mask,
     numpy_gaussian_log_prob,
     numpy_gumbel_max,
-    numpy_masked_log_softmax,
     numpy_squashed_gaussian,
 )
 from mdrlbt.rl.transitions import Decision
@@ -46,16 +45,14 @@ class OnnxPolicy:
         self.obs_size = inputs[names.OBSERVATIONS].type.tensor_type.shape.dim[1].dim_value
         if self.discrete:
             self.action_size = inputs[names.ACTION_MASKS].type.tensor_type.shape.dim[1].dim_value
-            self._greedy = [names.DETERMINISTIC_DISCRETE, names.MASKED_LOGITS]
-            self._sampling = [names.MASKED_LOGITS]
+            self._greedy = [names.DETERMINISTIC_DISCRETE, names.ACTION_LOG_PROBABILITIES]
+            self._sampling = [names.ACTION_LOG_PROBABILITIES]
             self._own_sample = names.DISCRETE_ACTIONS
         else:
             self._greedy = [names.DETERMINISTIC_CONTINUOUS, names.ACTION_MEAN, names.ACTION_LOG_STD]
             self._sampling = [names.ACTION_MEAN, names.ACTION_LOG_STD]
             self._own_sample = names.CONTINUOUS_ACTIONS
-        extra = (
-            [names.MASKED_LOGITS] if self.discrete else [names.ACTION_MEAN, names.ACTION_LOG_STD]
-        )
+        extra = self._sampling  # the intermediate values, made outputs of this session
         options = onnxruntime.SessionOptions()
         options.intra_op_num_threads = 1
         options.inter_op_num_threads = 1
@@ -100,16 +97,15 @@ class OnnxPolicy:
         return self._continuous(values[0], values[1], actions, noise, deterministic)
 
     def _categorical(
-        self, masked: np.ndarray, actions: np.ndarray | None, noise: ActionNoise | None
+        self, log_probs_all: np.ndarray, actions: np.ndarray | None, noise: ActionNoise | None
     ) -> Decision:
-        log_probs_all = numpy_masked_log_softmax(masked, None)
-        if actions is None:
-            assert noise is not None
-            chosen = numpy_gumbel_max(log_probs_all, noise.uniform(masked.shape))
-        else:
+        if actions is not None:  # greedy, or the graph's own sample
             chosen = actions[:, 0]
-        log_probs = np.take_along_axis(log_probs_all, chosen[:, None], -1)[:, 0]
-        return Decision(chosen.astype(np.int64), log_probs.astype(np.float32))
+        else:
+            assert noise is not None
+            chosen = numpy_gumbel_max(log_probs_all, noise.uniform(log_probs_all.shape))
+        log_probs = log_probs_all[np.arange(chosen.shape[0]), chosen]
+        return Decision(chosen, log_probs)
 
     def _continuous(
         self,
