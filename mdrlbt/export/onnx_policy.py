@@ -56,6 +56,9 @@ class OnnxPolicy:
         options = onnxruntime.SessionOptions()
         options.intra_op_num_threads = 1
         options.inter_op_num_threads = 1
+        # no thread may spin waiting for the next run: MuJoCo's threads step the world then
+        options.add_session_config_entry("session.intra_op.allow_spinning", "0")
+        options.add_session_config_entry("session.inter_op.allow_spinning", "0")
         self.session = onnxruntime.InferenceSession(
             names.with_outputs(proto, extra).SerializeToString(),
             options,

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
 
 import numpy as np
 
@@ -84,5 +85,20 @@ def normalization_of(normalizer: RunningNormalizer) -> Normalization | None:
     )
 
 
-def numpy_mlp_activation(policy: NumpyMLP) -> str:
-    return "relu" if policy.relu else "tanh"
+def policy_of(
+    learner: Any, head: Head, body: NumpyMLP, log_std: np.ndarray | None = None
+) -> InferencePolicy:
+    """The ``InferencePolicy`` of a learner (its ``obs_size``, ``space`` and ``normalizer``)
+    that acts through ``body``, whose output the head reads (twice the action size wide for
+    ``squashed_gaussian``)."""
+    size = learner.space.size
+    width = 2 * size if head is Head.SQUASHED_GAUSSIAN else size
+    return InferencePolicy(
+        learner.obs_size,
+        size,
+        head,
+        dense_layers(body.layers, width),
+        "relu" if body.relu else "tanh",
+        normalization_of(learner.normalizer),
+        None if log_std is None else np.array(log_std, dtype=np.float32),
+    )

@@ -33,13 +33,7 @@ from mdrlbt.rl.buffers import RolloutBuffer, generalized_advantages, horizon_cut
 from mdrlbt.rl.config import BrainSettings, PPOHyperparameters
 from mdrlbt.rl.errors import TrainingDiverged
 from mdrlbt.rl.flat_gradients import FlatGradients
-from mdrlbt.rl.inference import (
-    Head,
-    InferencePolicy,
-    dense_layers,
-    normalization_of,
-    numpy_mlp_activation,
-)
+from mdrlbt.rl.inference import Head, InferencePolicy, policy_of
 from mdrlbt.rl.networks import ActorCritic
 from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
 from mdrlbt.rl.reward_signals import make_reward_signals
@@ -147,16 +141,9 @@ class PPO:
 
     def inference_policy(self) -> InferencePolicy:
         """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
-        discrete = self.space.discrete
-        return InferencePolicy(
-            self.obs_size,
-            self.space.size,
-            Head.CATEGORICAL if discrete else Head.GAUSSIAN,
-            dense_layers(self.policy.layers, self.space.size),
-            numpy_mlp_activation(self.policy),
-            normalization_of(self.normalizer),
-            None if discrete else np.array(self.log_std, dtype=np.float32),
-        )
+        if self.space.discrete:
+            return policy_of(self, Head.CATEGORICAL, self.policy)
+        return policy_of(self, Head.GAUSSIAN, self.policy, self.log_std)
 
     def _uniform(self, shape: tuple[int, ...]) -> np.ndarray:
         """Noise from the learner's torch generator, so one saved state covers all sampling."""

@@ -16,13 +16,7 @@ import numpy as np
 import torch
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.inference import (
-    Head,
-    InferencePolicy,
-    dense_layers,
-    normalization_of,
-    numpy_mlp_activation,
-)
+from mdrlbt.rl.inference import Head, InferencePolicy, policy_of
 from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import ActionNoise, numpy_squashed_gaussian, squashed_gaussian_sample
@@ -72,15 +66,7 @@ class SAC(OffPolicyLearner):
 
     def inference_policy(self) -> InferencePolicy:
         """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
-        size = self.space.size
-        return InferencePolicy(
-            self.obs_size,
-            size,
-            Head.SQUASHED_GAUSSIAN,
-            dense_layers(self.numpy_actor.layers, 2 * size),
-            numpy_mlp_activation(self.numpy_actor),
-            normalization_of(self.normalizer),
-        )
+        return policy_of(self, Head.SQUASHED_GAUSSIAN, self.numpy_actor)
 
     def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         mean, log_std = self.actor(batch.obs)

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.inference import Head, InferencePolicy, dense_layers, normalization_of
+from mdrlbt.rl.inference import Head, InferencePolicy, policy_of
 from mdrlbt.rl.networks import TwinCritic, mlp, numpy_sequential
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import (
@@ -62,16 +62,8 @@ class DiscreteSAC(OffPolicyLearner):
 
     def inference_policy(self) -> InferencePolicy:
         """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
-        activation = self.settings.network_settings.activation
-        body = numpy_sequential(self.actor, activation)
-        return InferencePolicy(
-            self.obs_size,
-            self.space.size,
-            Head.CATEGORICAL,
-            dense_layers(body.layers, self.space.size),
-            activation,
-            normalization_of(self.normalizer),
-        )
+        body = numpy_sequential(self.actor, self.settings.network_settings.activation)
+        return policy_of(self, Head.CATEGORICAL, body)
 
     def _policy(
         self, obs: torch.Tensor, mask: torch.Tensor | None
