@@ -23,7 +23,8 @@ import statistics
 import time
 from pathlib import Path
 
-from mdrlbt.evaluate import PreparedRun, prepare
+from mdrlbt.evaluate import prepare
+from mdrlbt.run.prepare import PreparedRun
 
 TREE = str(Path(__file__).resolve().parents[1] / "trees" / "exp1_bt.yaml")
 
@@ -38,14 +39,14 @@ def floor_round(run: PreparedRun, steps: int) -> float:
 
 
 def eval_round(run: PreparedRun, steps: int) -> float:
-    loop, world = run.loop, run.world
+    loop = run.loop
     start = time.perf_counter()
     for _ in range(steps):
-        ended = loop.step()
+        ended = loop.measure_step()
         if len(ended):
-            loop.restart(ended)
-            world.reset(ended)
-    return steps * world.n_envs / (time.perf_counter() - start)
+            loop.end_episodes(ended)
+            loop.begin_episodes(ended)
+    return steps * run.world.n_envs / (time.perf_counter() - start)
 
 
 def main() -> None:

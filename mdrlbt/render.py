@@ -54,7 +54,7 @@ def record_episode(
         )
 
     snapshot()
-    while len(run.loop.step()) == 0:
+    while len(run.loop.measure_step()) == 0:
         snapshot()
     snapshot()
     trace = EpisodeTrace(

@@ -218,15 +218,17 @@ def scenario_task_file(doc: TreeDocument) -> Path:
     return found
 
 
-def scenario_checks(doc: TreeDocument) -> list[Diagnostic]:
-    """Every problem of ``doc`` against the scenario it names, in file order (scenario and
-    learning nodes in a tree naming none; names the scenario lacks; brains whose buffers
-    cannot fit in memory); problems of the scenario's own files are reported there."""
+def scenario_checks(doc: TreeDocument, task_file: Path | None = None) -> list[Diagnostic]:
+    """Every problem of ``doc`` against the scenario it names (or the one of ``task_file``:
+    a run directory's copy of a tree names its scenario from the original's folder), in
+    file order (scenario and learning nodes in a tree naming none; names the scenario lacks;
+    brains whose buffers cannot fit in memory); problems of the scenario's own files are
+    reported there."""
     if doc.scenario is None:
         missing = missing_scenario_problem(doc)
         return [] if missing is None else [missing]
     try:
-        task = load_task(scenario_task_file(doc))
+        task = load_task(task_file if task_file is not None else scenario_task_file(doc))
     except DiagnosticError as error:
         return list(error.diagnostics)
     names = NameTable.of(task.config)

@@ -17,7 +17,7 @@ from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.node_kinds import default_registry
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
-from mdrlbt.sim.scenario_catalog import ACTION_SHAPES, scenario_names, task_group_sizes
+from mdrlbt.sim.scenario_catalog import ACTION_SPACES, scenario_names, task_group_sizes
 from mdrlbt.sim.task_config import TaskConfig
 
 _SCENARIO_KINDS = frozenset(node_type.name for node_type in SCENARIO_NODE_TYPES)
@@ -79,10 +79,10 @@ def brain_shapes(doc: TreeDocument, config: TaskConfig) -> list[BrainShape]:
             continue  # reported by the brain checks
         obs_size = sum(sizes.get(group, 0) for group in settings.observations)
         if settings.actions is not None:
-            shape = ACTION_SHAPES.get(settings.actions)
+            shape = ACTION_SPACES.get(settings.actions)
             if shape is None:
                 continue
-            discrete, size = shape
+            discrete, size = shape.discrete, shape.size
         elif name in children:
             discrete, size = True, max(children[name], 1)
             obs_size += size

@@ -3,7 +3,7 @@
 Rows run in dependency order (``plan.run_order``), each seed of a row in turn (a ``Unit``):
 
 1. a stored result whose config equals the unit's (``plan.unit_config``) is kept as it is;
-2. a row that learns trains the unit in ``OUT/runs/ROW/seed_S`` with ``mdrlbt.train.train``:
+2. a row that learns trains the unit in ``OUT/runs/ROW/seed_S`` with ``mdrlbt.training.train``:
    a run directory started for the same config resumes from its latest checkpoint (so an
    interrupted table goes on inside the unit it stopped in), any other starts afresh;
    ``init_from`` rows train a copy of their tree (``OUT/trees/ROW/seed_S.yaml``) whose
@@ -162,7 +162,7 @@ def _train(
     loaded: LoadedTable, unit: Unit, config: dict, out: Path, run_dir: Path, report: Report
 ) -> tuple[int, float]:
     """Train (or resume) the unit's run; returns the steps trained and the wall seconds."""
-    from mdrlbt.train import Progress, train
+    from mdrlbt.training import Progress, train
 
     row, seed = unit.row.id, unit.seed
     steps = int(config["steps"])

@@ -69,6 +69,18 @@ class StepRewards:
 NO_STEP_REWARDS = StepRewards()
 
 
+@dataclass(frozen=True)
+class BrainSpec:
+    """A brain to build, with its sizes: ``space`` is the scenario's action space for action
+    brains, one discrete choice per child for option brains."""
+
+    name: str
+    settings: BrainSettings
+    kind: BrainKind
+    space: ActionSpace
+    world_obs_size: int
+
+
 class Brain:
     def __init__(
         self,

@@ -38,7 +38,7 @@ REWARD_PORTS = (
 )
 """A ``Learn`` node's reward constants: port name, description, default. A port left out
 takes the brain's ``rewards:`` value, else the scenario's (its task file's ``reward:`` block,
-see ``mdrlbt.training.sim_binding.scenario_rewards``), else this default."""
+see ``mdrlbt.run.scenario.ScenarioRewards``), else this default."""
 
 LEARN = NodeType(
     "Learn",

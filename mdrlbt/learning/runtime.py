@@ -7,19 +7,19 @@ and goal up once, when ``attach`` binds the tree, never while ticking.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from mdrlbt.bt.ports import Constant
+from mdrlbt.learning.brain import Brain, BrainKind, BrainSpec, LearnerFactory
 from mdrlbt.learning.observers import Observer
 
 if TYPE_CHECKING:
     from mdrlbt.bt.node import TreeNode
     from mdrlbt.bt.tree import Tree
-    from mdrlbt.learning.brain import Brain
 
 
 class Goal(Protocol):
@@ -57,6 +57,26 @@ class LearningRuntime:
     goal: GoalFactory
     observer: ObserverFactory
     reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS
+
+    @classmethod
+    def of(
+        cls,
+        specs: Sequence[BrainSpec],
+        n_envs: int,
+        times: np.ndarray,
+        goal: GoalFactory,
+        observer: ObserverFactory,
+        reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS,
+    ) -> LearningRuntime:
+        """One brain per spec, sharing one ledger over ``n_envs`` copies."""
+        ledger = np.zeros(n_envs, dtype=np.float64)
+        brains = {
+            spec.name: Brain(
+                spec.name, spec.settings, spec.kind, spec.space, spec.world_obs_size, ledger
+            )
+            for spec in specs
+        }
+        return cls(brains, times, ledger, goal, observer, reward_defaults)
 
     def copy(self, index: int) -> CopyLearning:
         return CopyLearning(self, index)
@@ -125,6 +145,23 @@ def attach_tree(tree: Tree) -> int:
         node.attach(learning)
         count += 1
     return count
+
+
+def attach_brains(
+    runtime: LearningRuntime,
+    trees: Sequence[Tree],
+    learners: Callable[[Brain], LearnerFactory],
+    action_out: np.ndarray,
+) -> None:
+    """Attach every tree (each learning node registers its slot; the trees' contexts carry
+    ``runtime.copy(copy)``), then build each brain's learner for the slots it got; action
+    brains write their actions into ``action_out``. ``ValueError`` for a node whose brain
+    does not fit it."""
+    for tree in trees:
+        attach_tree(tree)
+    for brain in runtime.brains.values():
+        sink = action_out if brain.kind is BrainKind.ACTION else None
+        brain.finalize(learners(brain), sink)
 
 
 def subtree_learns(node: TreeNode) -> bool:

@@ -19,16 +19,26 @@ from mdrlbt.sim.task_loader import OBSERVATION_GROUPS, load_task
 
 SCENARIOS_DIR = scenarios_dir()
 """The built-in scenarios: the checkout's folder, or an installed wheel's package data."""
-ACTION_SPACES = ("move4", "thrust_turn")
-ACTION_SHAPES = {"move4": (True, 4), "thrust_turn": (False, 2)}
-"""Each action space as (discrete, size), for estimates made without the simulator (the
-training binding's ``ACTION_SPACES`` are the same spaces)."""
+
+
+@dataclass(frozen=True)
+class ActionShape:
+    """An action space a brain may name: ``size`` discrete choices, or ``size`` continuous
+    values each in ``[-bound, bound]``."""
+
+    discrete: bool
+    size: int
+    bound: float = 1.0
+
+
+ACTION_SPACES = {"move4": ActionShape(True, 4), "thrust_turn": ActionShape(False, 2)}
 """What ``World.set_actions`` takes: four discrete moves (forward, backward, turn left, turn
-right), or continuous [thrust, turn] in [-1, 1]."""
+right), or continuous [thrust, turn] in [-1, 1]. Estimates made without the simulator read
+it as it is; the run path turns it into the learners' ``ActionSpace`` (``run.scenario``)."""
 GOAL_PREDICATES = ("reach", "task", "hold", "complete")
 """Goals of a ``Learn`` node: reach an object (the task that reaches it), finish a task by
 name, hold an item, or complete every task the episode requires; an empty goal never holds
-(the learning layer's ``training.sim_binding`` implements them)."""
+(``mdrlbt.run.scenario`` implements them)."""
 
 WAYPOINT_SIZE = 5
 """Values per object of the ``waypoint`` and ``waypoints`` groups (``mdrlbt.sim.waypoints``)."""
@@ -138,7 +148,7 @@ class NameTable:
     reach_targets: tuple[str, ...]
     """Objects some task reaches: the targets of a ``reach`` goal."""
     observation_groups: tuple[str, ...] = OBSERVATION_GROUPS
-    action_spaces: tuple[str, ...] = ACTION_SPACES
+    action_spaces: tuple[str, ...] = tuple(ACTION_SPACES)
 
     @classmethod
     def of(cls, config: TaskConfig) -> NameTable:

@@ -1,8 +1,8 @@
-"""Training and loading trained runs: ``train`` (the CLI's ``mdrlbt train``), ``load_run``
-(a run with its checkpoint) and ``load_trained`` (a run ready for ``mdrlbt.evaluate``)."""
+"""Training and loading trained runs: ``train`` (the CLI's ``mdrlbt train``) and
+``load_run`` (a run with its checkpoint, ready to be evaluated)."""
 
 from mdrlbt.training.run_dir import RunDirError
-from mdrlbt.training.trained import TrainedRun, load_run, load_trained
+from mdrlbt.training.trained import TrainedRun, load_run
 from mdrlbt.training.trainer import DEFAULT_TREE, Progress, RunResult, train
 
 __all__ = [
@@ -12,6 +12,5 @@ __all__ = [
     "RunResult",
     "TrainedRun",
     "load_run",
-    "load_trained",
     "train",
 ]

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from mdrlbt.learning.brain import Brain
-from mdrlbt.learning.episodes import EpisodeResults
+from mdrlbt.run.episodes import EpisodeResults
 
 METRICS_FILE = "metrics.csv"
 

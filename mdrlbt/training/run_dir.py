@@ -221,3 +221,10 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     if read_marked_config(run_dir) is None:
         raise RunDirError(f"{path}: not written by mdrlbt train (no {RUN_MARKER!r} key)")
     return config
+
+
+def run_task_file(config: dict[str, Any]) -> Path | None:
+    """The task file a run was trained in (``scenario_file`` of its config.json; runs
+    written before it was recorded name a built-in scenario or a path from the cwd)."""
+    recorded = config.get("scenario_file")
+    return Path(recorded) if isinstance(recorded, str) else None

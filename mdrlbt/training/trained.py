@@ -4,7 +4,7 @@ Evaluation builds a fresh world and fresh trees, loads every brain from the run'
 checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
 sampling from the policies, each copy's actions from its episode's own noise stream
 (``episode_seeds``), so a stochastic evaluation too plays every episode alike at any copy
-count; ``mdrlbt.evaluate`` counts the episodes.
+count (``run.prepare`` with ``Acting``); ``mdrlbt.evaluate`` counts the episodes.
 """
 
 from __future__ import annotations
@@ -13,14 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint, restore_brains
-from mdrlbt.learning.session import Session
+from mdrlbt.learning.checkpoints import latest_checkpoint
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.sim.episode_seeds import EpisodeActionNoise
-from mdrlbt.training.run_dir import read_config
-from mdrlbt.training.setup import prepare, run_task_file, start_session
+from mdrlbt.run.prepare import Acting, PreparedRun, prepare
+from mdrlbt.training.run_dir import read_config, run_task_file
 
 
 @dataclass(frozen=True)
@@ -30,42 +26,15 @@ class TrainedRun:
     tree_path: Path
     checkpoint: Path
 
-    def session(
-        self, n_envs: int, seed: int, deterministic: bool = True, acting: Any = None
-    ) -> Session:
-        """A session whose brains act from the trained weights and never learn (through
-        ``acting(name, brain)`` when given: ``mdrlbt.evaluate.ActingFactory``)."""
-        prepared = prepare(self.tree_path, n_envs, seed, run_task_file(self.config))
-        session = start_session(prepared, seed)
-        restore_brains(read_checkpoint(self.checkpoint), session.brains, self.checkpoint, False)
-        world = prepared.sim.world
-        for index, (name, brain) in enumerate(session.brains.items()):
-            if acting is not None:
-                brain.learner = acting(name, brain)
-            brain.learning = False
-            brain.deterministic = deterministic
-            brain.action_noise = EpisodeActionNoise(world, index).rows
-        return session
-
-    def prepared_run(
-        self, envs: int, seed: int, deterministic: bool = True, acting: Any = None
-    ) -> Any:
-        """The run as ``mdrlbt.evaluate`` measures trees: a ``PreparedRun`` whose loop ticks
-        with the learning ``ControlLoop`` (brains answer, never learn)."""
-        from mdrlbt.evaluate import EvalLoop, PreparedRun
-
-        session = self.session(envs, seed, deterministic, acting)
-        runner, ledger = session.runner, session.runtime.ledger
-
-        def restart(copies: np.ndarray) -> None:
-            for copy in copies.tolist():
-                session.trees[copy].halt()
-            ledger[copies] = 0.0
-
-        sim = runner.world
-        loop = EvalLoop(sim, runner.loop.tick, restart, runner.action_out, runner.answerers)
-        # the simulated World itself, as for tree files: render draws its agent and scene
-        return PreparedRun(sim.world, session.trees, loop, str(self.config["scenario"]))
+    def prepare(self, envs: int, seed: int, deterministic: bool = True) -> PreparedRun:
+        """The run in a world of ``envs`` copies, its brains acting from the checkpoint."""
+        return prepare(
+            self.tree_path,
+            envs,
+            seed,
+            task_file=run_task_file(self.config),
+            brains=Acting(self.checkpoint, deterministic),
+        )
 
 
 def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
@@ -76,17 +45,3 @@ def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> Train
     if path is None:
         raise CheckpointError(run_dir, "holds no checkpoint (train it first)")
     return TrainedRun(run_dir, config, run_dir / config["tree_file"], path)
-
-
-def load_trained(
-    run_dir: str | Path,
-    envs: int,
-    seed: int,
-    deterministic: bool = True,
-    checkpoint: str | Path | None = None,
-    acting: Any = None,
-) -> Any:
-    """What ``mdrlbt.evaluate`` calls for a run directory: its ``PreparedRun`` of ``envs``
-    copies at its latest checkpoint (or ``checkpoint``), greedy by default
-    (``deterministic=False`` samples from the policies), acting through ``acting``."""
-    return load_run(run_dir, checkpoint).prepared_run(envs, seed, deterministic, acting)

@@ -1,10 +1,10 @@
 """``train``: compile a tree, run ``n_envs`` copies of its scenario, train its brains.
 
-Loop (one control step of all copies per iteration, ``EpisodeRunner.step``): tick the trees,
-answer the decision requests in one batch per brain, step the world, route the rewards,
-restart the copies whose episode ended; brains update as soon as their buffers are ready
-(PPO: ``buffer_size`` transitions; SAC: every ``steps_per_update``). ``steps`` count control
-steps summed over copies, like ML-Agents' step counter.
+Loop (one control step of all copies per iteration, ``run.episodes.EpisodeLoop.step``): tick
+the trees, answer the decision requests in one batch per brain, step the world, route the
+rewards, restart the copies whose episode ended; brains update as soon as their buffers are
+ready (PPO: ``buffer_size`` transitions; SAC: every ``steps_per_update``). ``steps`` count
+control steps summed over copies, like ML-Agents' step counter.
 
 Checkpoints are synchronization points: every running episode is ended (truncated, so the
 learners bootstrap) and every copy restarts after the checkpoint is written. A resumed run
@@ -33,10 +33,10 @@ from mdrlbt.learning.checkpoints import (
     save_checkpoint,
     trainer_state,
 )
-from mdrlbt.learning.session import Session
 from mdrlbt.package_data import trees_dir
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.training.budget import budget_warnings, follow_budget, run_budget
+from mdrlbt.run.budget import budget_warnings
+from mdrlbt.run.prepare import Learning, PreparedRun, prepare
 from mdrlbt.training.hints import BrainColumns, HintWatch
 from mdrlbt.training.init_from import initialise, parse_init_from
 from mdrlbt.training.metrics import EpisodeTally, MetricsLog, diagnostics_of, headline_of
@@ -47,10 +47,10 @@ from mdrlbt.training.run_dir import (
     make_run_dir,
     read_config,
     resume_checkpoint,
+    run_task_file,
     supersede_later_checkpoints,
     write_config,
 )
-from mdrlbt.training.setup import Prepared, prepare, run_task_file, start_session
 from mdrlbt.training.truncate import truncate_metrics
 
 DEFAULT_TREE = trees_dir() / "exp1_bt_ppo.yaml"
@@ -172,33 +172,32 @@ def train(
             steps = config.get("steps")
     tree_path = Path(tree_path) if tree_path is not None else DEFAULT_TREE
     replace_old = False if resume else check_new_run_dir(run_dir, force, tree_path)
-    prepared = prepare(tree_path, n_envs, seed, task_file)
+    prepared = prepare(tree_path, n_envs, seed, task_file=task_file, brains=Learning(steps))
     if warn_budget is None:
         warn_budget = steps is not None and not resume
-    steps = run_budget(prepared.specs, steps)
+    assert prepared.budget is not None
+    steps = prepared.budget
     if warn_budget:
         for line in budget_warnings(prepared.specs, steps):
             say(line)
-    prepared.specs = follow_budget(prepared.specs, steps)
     if checkpoint_every is None:
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
         checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
-    session = start_session(prepared, seed)
-    runner = session.runner
+    loop = prepared.loop
     episodes = 0
     if resume_from is not None:
-        episodes = _resume(session, prepared, resume_from)
-        if runner.total_steps >= steps:
+        episodes = _resume(prepared, resume_from)
+        if loop.total_steps >= steps:
             raise RunDirError(
-                f"{run_dir} has already trained {runner.total_steps} steps; pass --steps "
-                f"above {runner.total_steps} to train it further"
+                f"{run_dir} has already trained {loop.total_steps} steps; pass --steps "
+                f"above {loop.total_steps} to train it further"
             )
-        for moved in supersede_later_checkpoints(run_dir, runner.total_steps):
+        for moved in supersede_later_checkpoints(run_dir, loop.total_steps):
             say(f"resume: later checkpoint moved to {moved}")
-        truncate_metrics(run_dir, runner.total_steps)
+        truncate_metrics(run_dir, loop.total_steps)
     else:
-        for line in initialise(session.brains, tree_path, sources):  # reads before clearing
+        for line in initialise(prepared.brains, tree_path, sources):  # reads before clearing
             say(line)
         if replace_old:
             clear_run_dir(run_dir)
@@ -206,42 +205,42 @@ def train(
         config = _config(prepared, seed, n_envs, checkpoint_every, log_every)
         write_config(run_dir, tree_path, {**config, "steps": steps})
     metrics = MetricsLog(
-        run_dir, list(session.brains.values()), resume_from is not None, runner.total_steps
+        run_dir, list(prepared.brains.values()), resume_from is not None, loop.total_steps
     )
     tally = EpisodeTally(total=episodes)
     columns = [_columns(brain) for brain in metrics.brains]
-    watch = HintWatch(columns, steps, runner.total_steps, metrics.history)
-    next_log = (runner.total_steps // log_every + 1) * log_every
-    next_checkpoint = (runner.total_steps // checkpoint_every + 1) * checkpoint_every
+    watch = HintWatch(columns, steps, loop.total_steps, metrics.history)
+    next_log = (loop.total_steps // log_every + 1) * log_every
+    next_checkpoint = (loop.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}
     last: Path | None = None
-    started = runner.total_steps
+    started = loop.total_steps
     with _catch_interrupt() as stop:
-        while runner.total_steps < steps and not stop.requested:
-            results = runner.step()
+        while loop.total_steps < steps and not stop.requested:
+            results = loop.step()
             if results is not None:
                 tally.add(results)
-            if runner.total_steps >= next_log:
+            if loop.total_steps >= next_log:
                 next_log += log_every
-                row = metrics.write(runner.total_steps, tally)
+                row = metrics.write(loop.total_steps, tally)
                 hints = watch.observe(row)
-                metrics.write_hints(runner.total_steps, hints)
+                metrics.write_hints(loop.total_steps, hints)
                 if progress is not None:
                     progress(_progress(row, steps, metrics.brains, hints))
-            if runner.total_steps >= next_checkpoint:
+            if loop.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
-                last = _checkpoint(session, prepared, run_dir, tally.total)
+                last = _checkpoint(prepared, run_dir, tally.total)
     logged = row["steps"] if row else started
-    if runner.total_steps > logged:
-        row = metrics.write(runner.total_steps, tally)
+    if loop.total_steps > logged:
+        row = metrics.write(loop.total_steps, tally)
         hints = watch.observe(row)
-        metrics.write_hints(runner.total_steps, hints)
+        metrics.write_hints(loop.total_steps, hints)
         if progress is not None:
             progress(_progress(row, steps, metrics.brains, hints))
-    if last is None or last != checkpoint_path(run_dir, runner.total_steps):
-        last = _checkpoint(session, prepared, run_dir, tally.total)
+    if last is None or last != checkpoint_path(run_dir, loop.total_steps):
+        last = _checkpoint(prepared, run_dir, tally.total)
     metrics.close()
-    return RunResult(run_dir, runner.total_steps, tally.total, last, stop.requested, row)
+    return RunResult(run_dir, loop.total_steps, tally.total, last, stop.requested, row)
 
 
 def _progress(row: dict[str, float], total: int, brains: list[Brain], hints: list[str]) -> Progress:
@@ -272,7 +271,7 @@ def _columns(brain: Brain) -> BrainColumns:
     return BrainColumns(brain.name, settings.algorithm, diagnostics_of(brain), normalize)
 
 
-def _config(prepared: Prepared, seed: int, n_envs: int, every: int, log: int) -> dict:
+def _config(prepared: PreparedRun, seed: int, n_envs: int, every: int, log: int) -> dict:
     return {
         "scenario": prepared.doc.scenario,
         # absolute: the run's copy of the tree lies elsewhere than the tree it names it from
@@ -293,36 +292,36 @@ def _config(prepared: Prepared, seed: int, n_envs: int, every: int, log: int) ->
     }
 
 
-def _checkpoint(session: Session, prepared: Prepared, run_dir: Path, episodes: int) -> Path:
-    runner, world = session.runner, prepared.sim.world
-    everyone = np.arange(runner.world.n_envs)
-    runner.end_episodes(everyone)
+def _checkpoint(prepared: PreparedRun, run_dir: Path, episodes: int) -> Path:
+    loop, world = prepared.loop, prepared.world
+    everyone = np.arange(world.n_envs)
+    loop.end_episodes(everyone)
     state = {
-        "steps": runner.total_steps,
+        "steps": loop.total_steps,
         "episodes": episodes,
         "world": world.random_state(),
     }
-    path = checkpoint_path(run_dir, runner.total_steps)
-    save_checkpoint(path, session.brains, state)
-    runner.begin_episodes(everyone)
+    path = checkpoint_path(run_dir, loop.total_steps)
+    save_checkpoint(path, prepared.brains, state)
+    loop.begin_episodes(everyone)
     return path
 
 
-def _resume(session: Session, prepared: Prepared, path: Path) -> int:
+def _resume(prepared: PreparedRun, path: Path) -> int:
     payload = read_checkpoint(path)
-    restore_brains(payload, session.brains, path, with_buffers=True)
+    restore_brains(payload, prepared.brains, path, with_buffers=True)
     state = trainer_state(payload)
-    runner = session.runner
+    loop = prepared.loop
     if "world" not in state and "world_rng" in state:
         raise CheckpointError(
             path, "was written before episodes were seeded one by one; train the run afresh"
         )
     try:
-        prepared.sim.world.set_random_state(state["world"])
-        runner.total_steps = int(state["steps"])
+        prepared.world.set_random_state(state["world"])
+        loop.total_steps = int(state["steps"])
     except (KeyError, TypeError, ValueError):
         raise CheckpointError(path, "has no trainer state (it was not written by train)") from None
-    runner.begin_episodes(np.arange(runner.world.n_envs))
+    loop.begin_episodes(np.arange(prepared.world.n_envs))
     return int(state.get("episodes", 0))
 
 

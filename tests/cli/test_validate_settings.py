@@ -115,7 +115,7 @@ def test_a_learning_tree_without_a_scenario_is_refused(tmp_path: Path) -> None:
 
 def test_train_refuses_the_same_buffers(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.training.setup import prepare
+    from mdrlbt.run.prepare import prepare
 
     monkeypatch.setattr(memory_checks, "machine_memory", lambda: 16 * 1024**3)
     path = tmp_path / "t.yaml"
@@ -169,7 +169,7 @@ def test_move_to_beside_a_continuous_brain_is_refused(tmp_path: Path) -> None:
 
 def test_train_refuses_move_to_beside_a_continuous_brain(tmp_path: Path) -> None:
     from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.training.setup import prepare
+    from mdrlbt.run.prepare import prepare
 
     path = tmp_path / "t.yaml"
     path.write_text(CONTINUOUS_WITH_MOVE_TO, encoding="utf-8")

@@ -86,7 +86,7 @@ root:
 def trained_run(tmp_path_factory: pytest.TempPathFactory) -> str:
     import torch
 
-    from mdrlbt.train import train
+    from mdrlbt.training import train
 
     folder = tmp_path_factory.mktemp("seeded")
     (folder / "tiny.yaml").write_text(TINY_TREE)

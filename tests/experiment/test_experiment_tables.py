@@ -154,7 +154,7 @@ def test_tree_validates(name: str, capsys) -> None:
 @pytest.mark.parametrize("name", OWN_TREES)
 def test_tree_prepares_for_training(name: str) -> None:
     """Goals, targets, observation groups and action spaces exist in the scenario."""
-    from mdrlbt.training.setup import prepare
+    from mdrlbt.run.prepare import prepare
 
     prepared = prepare(ROOT / "trees" / f"{name}.yaml", 1, 0)
     assert prepared.specs

@@ -13,13 +13,13 @@ from mdrlbt.bt.node import ActionNode, TreeNode
 from mdrlbt.bt.ports import Constant
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brain import EVENTS, Brain, BrainKind
+from mdrlbt.learning.brain import EVENTS, Brain, BrainKind, BrainSpec
 from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.observers import ArrayObserver, Observer
-from mdrlbt.learning.runtime import CopyLearning
-from mdrlbt.learning.session import BrainSpec, Session, build_session, make_runtime
+from mdrlbt.learning.runtime import CopyLearning, LearningRuntime, attach_brains
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
+from mdrlbt.run.episodes import EpisodeLoop
 
 
 @dataclass
@@ -244,6 +244,16 @@ def settings(algorithm: str = "ppo", **hyper: Any) -> BrainSettings:
     )
 
 
+@dataclass
+class FakeRun:
+    """A tree of hand-built nodes in every copy of a fake world, with its brains and loop."""
+
+    runtime: LearningRuntime
+    brains: dict[str, Brain]
+    trees: list[Tree]
+    loop: EpisodeLoop
+
+
 def session(
     world: Any,
     tree: Spec,
@@ -254,7 +264,7 @@ def session(
     max_episode_steps: int = 1000,
     learners: Callable[[Brain], Any] | None = None,
     reward_defaults: Callable[[str], dict[str, float]] | None = None,
-) -> Session:
+) -> FakeRun:
     specs = [
         BrainSpec(name, brain_settings, kind, space, observers[name].size)
         for name, (brain_settings, kind, space) in brains.items()
@@ -263,7 +273,7 @@ def session(
     def no_goal(predicate: str, target: str, copy: int) -> Any:
         raise ValueError(f"no goal {predicate!r} {target!r}")
 
-    runtime = make_runtime(
+    runtime = LearningRuntime.of(
         specs,
         world.n_envs,
         world.times(),
@@ -280,9 +290,13 @@ def session(
         return learner_factory(brain.settings, seed)
 
     action_out = np.zeros(world.n_envs, dtype=np.int64)
-    return build_session(
-        world, runtime, make_tree, learners or plain, action_out, max_episode_steps
-    )
+    trees = [make_tree(copy) for copy in range(world.n_envs)]
+    attach_brains(runtime, trees, learners or plain, action_out)
+    loop = EpisodeLoop(
+        world, trees, list(runtime.brains.values()), action_out, max_episode_steps,
+        ledger=runtime.ledger,
+    )  # fmt: skip
+    return FakeRun(runtime, runtime.brains, trees, loop)
 
 
 def line_observer(world: LineWorld) -> ArrayObserver:
@@ -325,7 +339,7 @@ class RecordingLearner:
 
 
 def recording(seed: int = 0) -> Callable[[Brain], Any]:
-    """A ``learners`` argument for ``build_session`` whose learners record their batches."""
+    """A ``learners`` argument for ``session`` whose learners record their batches."""
 
     def learners(brain: Brain):  # noqa: ANN202
         inner = learner_factory(brain.settings, seed)

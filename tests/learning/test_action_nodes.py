@@ -50,7 +50,7 @@ def test_learn_node_learns_to_reach_the_target_within_budget() -> None:
     run = point_session(world, learn(step_penalty=-0.01, wall_penalty=-0.05))
     outcomes: list[bool] = []
     for _ in range(900):
-        results = run.runner.step()
+        results = run.loop.step()
         if results is not None:
             outcomes.extend(results.succeeded.tolist())
     print(run.trees[0])
@@ -64,7 +64,7 @@ def test_two_learn_nodes_pool_their_steps_in_one_brain() -> None:
     tree = Spec(Sequence, {}, [Spec(ForceSuccess, {}, [first]), Spec(ForceSuccess, {}, [second])])
     run = point_session(world, tree, learners=recording())
     for _ in range(30):
-        run.runner.step()
+        run.loop.step()
     brain = run.brains["nav"]
     brain.flush()
     learner = brain.learner
@@ -85,7 +85,7 @@ def test_frozen_brain_keeps_its_weights() -> None:
     learner = run.brains["nav"].learner
     before = weights(learner)
     for _ in range(100):
-        run.runner.step()
+        run.loop.step()
     after = weights(learner)
     assert learner.updates == 0
     assert before.keys() == after.keys()
@@ -107,7 +107,7 @@ def test_timeout_halt_ends_the_option_truncated() -> None:
     run = point_session(world, tree, learners=recording())
     # decisions at t = 0, 1, 2 s; at t = 3 s the Timeout halts the node
     for _ in range(4):
-        run.runner.step()
+        run.loop.step()
     run.brains["nav"].flush()
     learner = run.brains["nav"].learner
     assert learner.column("truncated").tolist() == [False, False, True]
@@ -118,7 +118,7 @@ def test_timeout_halt_ends_the_option_truncated() -> None:
 def test_max_steps_fails_the_node_truncated() -> None:
     world = PointWorld(1, seed=3, speed=0.01)
     run = point_session(world, learn(max_steps=2), learners=recording())
-    results = run.runner.step(), run.runner.step(), run.runner.step()
+    results = run.loop.step(), run.loop.step(), run.loop.step()
     assert [r is None for r in results] == [True, True, False]
     assert results[2].succeeded.tolist() == [False]
     learner = run.brains["nav"].learner
@@ -136,7 +136,7 @@ def run_until_reached_after_two_seconds(tree: Spec, brain=NAVIGATOR):  # noqa: A
         goal=lambda predicate, target, copy: ReachedAfter(world, 2.0),
         learners=recording(),
     )
-    results = [run.runner.step() for _ in range(3)]
+    results = [run.loop.step() for _ in range(3)]
     assert results[2] is not None and results[2].succeeded.tolist() == [True]
     return run
 

@@ -12,9 +12,9 @@ from typer.testing import CliRunner
 
 from mdrlbt import cli
 from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.run.prepare import prepare
+from mdrlbt.run.scenario import GoalFactory, HoldGoal, SimWorld
 from mdrlbt.sim.world import World
-from mdrlbt.training.setup import prepare
-from mdrlbt.training.sim_binding import GoalFactory, HoldGoal, SimWorld
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 
@@ -84,10 +84,12 @@ def test_hold_of_something_that_is_no_item_is_a_diagnostic_at_the_target(
     path = tmp_path / "hold.yaml"
     path.write_text(HOLD_VICTIM, encoding="utf-8")
     message = (
-        f"{path}:6:41: error: Learn: goal 'hold': 'victim' is not an item (valid: extinguisher)"
+        f"{path}:6:41: error: Learn: goal 'hold' needs an item of scenario fire_rescue_2 as its "
+        "target, got 'victim' (valid: extinguisher)"
     )
-    with pytest.raises(DiagnosticError, match=f"^{re.escape(message)}$"):
+    with pytest.raises(DiagnosticError, match=f"^{re.escape(message)}$") as raised:
         prepare(path, n_envs=1, seed=0)
+    assert [d.code for d in raised.value.diagnostics] == ["learning-goal"]  # as validate says
 
 
 @pytest.mark.parametrize("name", ["exp2_bt_ppo.yaml", "exp3_mixed.yaml"])

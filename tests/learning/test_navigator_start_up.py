@@ -8,7 +8,7 @@ import pytest
 
 from mdrlbt.compiler import compile_tree
 from mdrlbt.dsl.loader import load_document
-from mdrlbt.training.setup import learning_registry, needs_navigator, prepare, start_session
+from mdrlbt.run.prepare import learning_registry, needs_navigator, prepare
 
 HEADER = """\
 mdrlbt: 1
@@ -50,6 +50,6 @@ def test_only_trees_with_path_finding_nodes_need_the_navigator(
 def test_a_learning_only_tree_starts_without_a_navigator(tmp_path: Path) -> None:
     path = tmp_path / "tree.yaml"
     path.write_text(f"{HEADER}root:\n  {LEARN}\n", encoding="utf-8")
-    session = start_session(prepare(path, n_envs=2, seed=0), seed=0)
-    assert session.runner.answerers == []
-    assert session.trees[0].context.navigator is None
+    run = prepare(path, n_envs=2, seed=0)
+    assert run.loop.answerers == []
+    assert run.trees[0].context.navigator is None

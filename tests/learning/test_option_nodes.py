@@ -66,12 +66,12 @@ def test_option_node_learns_the_cheapest_child_order(brain, mode: str, budget: i
     world = LineWorld(16, JOBS)
     run = planner_session(world, LearningSequence, mode, walks(), seed=3, brain_settings=brain)
     for _ in range(budget):
-        run.runner.step()
+        run.loop.step()
     planner = run.brains["planner"]
     planner.learning, planner.deterministic = False, True
     trained = len(world.completed_orders) + 16  # episodes begun before the switch end first
     for _ in range(40):
-        run.runner.step()
+        run.loop.step()
     print(run.trees[0])
     greedy = Counter(world.completed_orders[trained:])
     assert list(greedy) == [CHEAPEST]
@@ -82,7 +82,7 @@ def test_masking_never_reruns_a_finished_child(mode: str) -> None:
     world = LineWorld(8, JOBS)
     run = planner_session(world, LearningSequence, mode, walks(), seed=1)
     for _ in range(150):
-        run.runner.step()
+        run.loop.step()
     assert len(world.completed_orders) >= 40
     assert all(sorted(order) == [0, 1, 2] for order in world.completed_orders)
 
@@ -91,7 +91,7 @@ def test_fallback_tries_each_failing_child_once_then_fails() -> None:
     world = LineWorld(4, JOBS)
     children = [Spec(Fail), Spec(Fail), Spec(Fail)]
     run = planner_session(world, LearningFallback, "step", children, learners=recording())
-    results = run.runner.step()
+    results = run.loop.step()
     assert results is not None
     assert results.succeeded.tolist() == [False] * 4
     learner = run.brains["planner"].learner
@@ -105,7 +105,7 @@ def test_option_transition_spans_the_childs_control_steps() -> None:
     world = LineWorld(1, JOBS)
     run = planner_session(world, LearningSequence, "step", walks(), learners=recording())
     while world.resets == 0:
-        run.runner.step()
+        run.loop.step()
     learner = run.brains["planner"].learner
     order = world.completed_orders[0]
     position, expected = 0, []
@@ -126,7 +126,7 @@ def test_choice_costs_no_control_step() -> None:
     world = LineWorld(1, [1, 2, 3])
     run = planner_session(world, LearningSequence, "step", walks())
     while world.resets == 0:
-        run.runner.step()
+        run.loop.step()
     # one unit walked per step, three decisions that add no step, and the final tick that
     # sees the last arrival
     order = world.completed_orders[0]
@@ -134,7 +134,7 @@ def test_choice_costs_no_control_step() -> None:
     for job in order:
         walked += abs([1, 2, 3][job] - position)
         position = [1, 2, 3][job]
-    assert run.runner.total_steps == walked + 1
+    assert run.loop.total_steps == walked + 1
 
 
 def test_nested_options_decide_in_one_step() -> None:
@@ -145,9 +145,9 @@ def test_nested_options_decide_in_one_step() -> None:
         "inner": (PLANNER, BrainKind.OPTION, ActionSpace(True, 3)),
     }
     run = session(world, outer, brains, {"inner": line_observer(world)})
-    run.runner.step()
+    run.loop.step()
     assert world.goal.tolist() != [0, 0]
-    assert run.runner.loop.rounds_used == 1
+    assert run.loop.rounds_used == 1
 
 
 def test_an_option_inside_an_option_decides_both_in_one_step() -> None:
@@ -160,12 +160,12 @@ def test_an_option_inside_an_option_decides_both_in_one_step() -> None:
     }
     observers = {"outer": line_observer(world), "inner": line_observer(world)}
     run = session(world, outer, brains, observers, learners=recording())
-    run.runner.step()
+    run.loop.step()
     # both copies walk in the very first step, the outer and (if chosen) the inner option
     # having decided within it
     assert world.position.tolist() != [0, 0] and 0 not in world.goal.tolist()
     while world.resets < 2:
-        run.runner.step()
+        run.loop.step()
     for copy, order in enumerate(world.completed_orders[:2]):
         assert sorted(order) == [0, 1, 2], copy
         assert abs(order.index(0) - order.index(1)) == 1  # the inner option's jobs run together
@@ -180,7 +180,7 @@ def test_timeout_over_an_option_truncates_its_open_decision() -> None:
     brains = {"planner": (PLANNER, BrainKind.OPTION, ActionSpace(True, 3))}
     run = session(world, tree, brains, {"planner": line_observer(world)}, learners=recording())
     for _ in range(4):  # decisions at t = 0; the Timeout fires at t = 3 s
-        run.runner.step()
+        run.loop.step()
     learner = run.brains["planner"].learner
     assert learner.column("truncated").tolist() == [True]
     assert learner.column("terminated").tolist() == [False]
@@ -195,7 +195,7 @@ def test_discounted_reward_mode_discounts_the_time_reward_within_each_child() ->
     run = planner_session(world, LearningSequence, "step", walks(), learners=recording())
     run.trees[0].root.settings = replace(run.trees[0].root.settings, reward_mode="discounted")
     while world.resets == 0:
-        run.runner.step()
+        run.loop.step()
     learner = run.brains["planner"].learner
     gamma = PLANNER.reward_signals.extrinsic.gamma
     steps = learner.column("steps").astype(int).tolist()
@@ -221,7 +221,7 @@ def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_the
         learners=recording(),
         reward_defaults=lambda goal: {"step_penalty": -1.0},
     )
-    while run.runner.step() is None:
+    while run.loop.step() is None:
         pass
     # three steps at -1 each (discounted 1, .5, .25), then the success bonus at the third
     assert run.brains["planner"].learner.column("rewards").tolist() == [-1.75 + 0.25 * 8.0]

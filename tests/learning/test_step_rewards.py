@@ -46,11 +46,11 @@ def scenario_defaults(goal: str) -> dict[str, float]:
 def test_a_complete_node_earns_the_task_reward_of_each_task_done_on_the_way() -> None:
     tree = Spec(Learn, {"brain": "nav", "goal": "complete", "success_reward": 2.0})
     world, run = one_copy(tree, 3.0, reward_defaults=scenario_defaults)
-    run.runner.step()
+    run.loop.step()
     world.tasks[0] += 1  # a task completed in the second step
-    run.runner.step()
-    run.runner.step()
-    results = run.runner.step()
+    run.loop.step()
+    run.loop.step()
+    results = run.loop.step()
     assert results is not None and results.succeeded.tolist() == [True]
     learner = run.brains["nav"].learner
     assert learner.column("rewards").tolist() == [-0.25, 0.25, 1.75]
@@ -59,10 +59,10 @@ def test_a_complete_node_earns_the_task_reward_of_each_task_done_on_the_way() ->
 def test_a_reach_node_takes_the_scenario_costs_but_no_task_reward() -> None:
     tree = Spec(Learn, {"brain": "nav", "goal": "reach", "target": "point"})
     world, run = one_copy(tree, 2.0, reward_defaults=scenario_defaults)
-    run.runner.step()
+    run.loop.step()
     world.tasks[0] += 1
-    run.runner.step()
-    run.runner.step()
+    run.loop.step()
+    run.loop.step()
     learner = run.brains["nav"].learner
     assert learner.column("rewards").tolist() == [-0.25, 0.75]
 
@@ -71,10 +71,10 @@ def test_the_node_and_the_brain_win_over_the_scenario() -> None:
     brain = settings("ppo", buffer_size=512, batch_size=128, rewards={"task_reward": 3.0})
     tree = Spec(Learn, {"brain": "nav", "goal": "complete", "step_penalty": -0.5})
     world, run = one_copy(tree, 2.0, brain, reward_defaults=scenario_defaults)
-    run.runner.step()
+    run.loop.step()
     world.tasks[0] += 1
-    run.runner.step()
-    run.runner.step()
+    run.loop.step()
+    run.loop.step()
     node = next(n for n in run.trees[0].nodes if isinstance(n, Learn))
     assert (node.settings.step_penalty, node.settings.task_reward) == (-0.5, 3.0)
     assert node.settings.success_reward == 1.0  # neither sets it: the node type's default
@@ -87,7 +87,7 @@ def test_action_repeat_holds_each_decision_for_its_steps() -> None:
     world, run = one_copy(tree, 7.0, brain)
     actions = []
     for _ in range(8):
-        run.runner.step()
+        run.loop.step()
         actions.append(int(world.actions[0]))
     learner = run.brains["nav"].learner
     assert learner.acts == 3  # at steps 1, 4 and 7
@@ -98,8 +98,8 @@ def test_action_repeat_holds_each_decision_for_its_steps() -> None:
 
 
 def test_scenario_rewards_follow_the_task_file() -> None:
+    from mdrlbt.run.scenario import ScenarioRewards
     from mdrlbt.sim.world import World
-    from mdrlbt.training.sim_binding import ScenarioRewards
 
     defaults = ScenarioRewards(World("fire_rescue_2", 1))
     assert defaults("complete") == {

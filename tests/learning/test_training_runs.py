@@ -164,9 +164,11 @@ def test_unknown_goal_target_is_reported_at_its_place(tmp_path: Path) -> None:
     with pytest.raises(DiagnosticError) as caught:
         train(path, 40, tmp_path / "run", **RUN)
     assert str(caught.value) == (
-        f"{path}:22:48: error: Learn: goal 'reach': no task reaches 'fyre' "
-        "(valid: criminal, fire, victim)"
+        f"{path}:22:48: error: Learn: goal 'reach' needs an object a task reaches of scenario "
+        "fire_rescue_1 as its target, got 'fyre' (did you mean 'fire'? valid: criminal, fire, "
+        "victim)"
     )
+    assert [d.code for d in caught.value.diagnostics] == ["learning-goal"]
 
 
 def test_ctrl_c_stops_between_steps_with_a_checkpoint(tree: Path, tmp_path: Path) -> None:
@@ -216,14 +218,14 @@ def test_init_from_a_run_and_frozen_keeps_the_pretrained_weights(
         (
             "observations: [target, self]",
             "observations: [target, selff]",
-            "7:5: error: brain 'navigator': unknown observation group 'selff' "
-            "(valid groups: rays, self, target, tasks, targets, waypoint, waypoints)",
+            "7:28: error: brain 'navigator': unknown observation group 'selff' (did you mean "
+            "'self'? valid: rays, self, target, targets, tasks, waypoint, waypoints)",
         ),
         (
             "actions: move4",
             "actions: move5",
-            "8:5: error: brain 'navigator': unknown action space 'move5' "
-            "(valid action spaces: move4, thrust_turn)",
+            "8:5: error: brain 'navigator': unknown action space 'move5' (did you mean "
+            "'move4'? valid: move4, thrust_turn)",
         ),
     ],
 )
@@ -235,6 +237,24 @@ def test_brain_spaces_the_scenario_lacks_are_reported(
     with pytest.raises(DiagnosticError) as caught:
         train(path, 40, tmp_path / "run", **RUN)
     assert str(caught.value) == f"{path}:{message}"
+    assert not (tmp_path / "run").exists()
+
+
+def test_train_reports_every_scenario_problem_at_once_as_validate_does(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from mdrlbt import cli
+
+    path = tmp_path / "bad.yaml"
+    text = TREE.replace("target: fire", "target: fyre").replace("actions: move4", "actions: move5")
+    path.write_text(text.replace("observations: [target, self]", "observations: [target, selff]"))
+    with pytest.raises(DiagnosticError) as caught:
+        train(path, 40, tmp_path / "run", **RUN)
+    found = caught.value.diagnostics
+    assert [d.code for d in found] == ["brain-observations", "brain-actions", "learning-goal"]
+    validated = CliRunner().invoke(cli.app, ["validate", str(path)])
+    assert validated.exit_code == 2
+    assert validated.stdout.splitlines() == [str(d) for d in found]
     assert not (tmp_path / "run").exists()
 
 

@@ -181,20 +181,20 @@ BAD_TREES = [
     (
         "observations: [target, self]",
         "observations: [target, selfie]",
-        "{tree}:7:5: error: brain 'navigator': unknown observation group 'selfie' (valid "
-        "groups: rays, self, target, tasks, targets, waypoint, waypoints)",
+        "{tree}:7:28: error: brain 'navigator': unknown observation group 'selfie' (did you "
+        "mean 'self'? valid: rays, self, target, targets, tasks, waypoint, waypoints)",
     ),
     (
         "target: fire}",
         "target: water}",
-        "{tree}:16:48: error: Learn: goal 'reach': no task reaches 'water' (valid: criminal, "
-        "fire, victim)",
+        "{tree}:16:48: error: Learn: goal 'reach' needs an object a task reaches of scenario "
+        "fire_rescue_1 as its target, got 'water' (valid: criminal, fire, victim)",
     ),
     (
         "actions: move4",
         "actions: move5",
-        "{tree}:8:5: error: brain 'navigator': unknown action space 'move5' (valid action "
-        "spaces: move4, thrust_turn)",
+        "{tree}:8:5: error: brain 'navigator': unknown action space 'move5' (did you mean "
+        "'move4'? valid: move4, thrust_turn)",
     ),
 ]
 

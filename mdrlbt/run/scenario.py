@@ -1,13 +1,17 @@
-"""The MuJoCo ``World`` as the learning layer sees it: goals, observations, action spaces.
+"""The scenario as learning nodes see it: the world adapter, goals, observers, rewards.
 
-- ``SimWorld`` adapts a ``World`` to ``ScenarioWorld`` (arrays over copies); it also has what
-  ``mdrlbt.evaluate``'s loop uses of a world, so trained trees are evaluated through it.
+- ``SimWorld`` adapts a ``World`` to the ``EpisodeLoop``'s ``ScenarioWorld`` (arrays over
+  copies) and counts the changes of the world state (``version``) for the observers.
 - A copy's tree gets the scenario's ``TreeContext`` (scenario nodes, ``MoveTo`` with its
   ``Navigator``) whose ``learning`` is the copy's link to the brains.
 - Goals: ``reach`` an object (the task that reaches it), ``task`` by name, ``hold`` an item
-  (pick it up), or ``complete`` (every required task of the episode: the flat baseline's goal).
+  (pick it up), or ``complete`` (every required task of the episode: the flat baseline's
+  goal). They read the world's episode state at their copy's row.
 - Observers gather rows of ``World.observe(groups)``, computed once per world change for all
   copies (one ray cast for every copy), not once per request.
+- ``ScenarioRewards``: the task file's reward scale as defaults of ``Learn`` reward constants.
+- ``action_space``: a brain's ``actions:`` as its learner's ``ActionSpace``
+  (the table of spaces is ``sim.scenario_catalog.ACTION_SPACES``).
 """
 
 from __future__ import annotations
@@ -18,20 +22,20 @@ from mdrlbt.bt.node import TreeNode
 from mdrlbt.learning.brain import EVENTS, Brain
 from mdrlbt.learning.runtime import Goal
 from mdrlbt.rl.transitions import ActionSpace
-from mdrlbt.sim.copy_view import CopyView
+from mdrlbt.sim.scenario_catalog import ACTION_SPACES, GOAL_PREDICATES
 from mdrlbt.sim.world import World
 
-ACTION_SPACES = {
-    "move4": ActionSpace(discrete=True, size=4),
-    "thrust_turn": ActionSpace(
-        discrete=False,
-        size=2,
-        low=np.array([-1.0, -1.0], dtype=np.float32),
-        high=np.array([1.0, 1.0], dtype=np.float32),
-    ),
-}
-GOAL_PREDICATES = ("reach", "task", "hold", "complete")
-"""Goals a ``Learn`` node may have; an empty goal never holds (the node runs until halted)."""
+
+def action_space(name: str) -> ActionSpace | None:
+    """The learners' ``ActionSpace`` of the action space ``name`` (None: no such space)."""
+    shape = ACTION_SPACES.get(name)
+    if shape is None:
+        return None
+    if shape.discrete:
+        return ActionSpace(discrete=True, size=shape.size)
+    low = np.full(shape.size, -shape.bound, dtype=np.float32)
+    high = np.full(shape.size, shape.bound, dtype=np.float32)
+    return ActionSpace(discrete=False, size=shape.size, low=low, high=high)
 
 
 class SimWorld:
@@ -166,21 +170,21 @@ class ReachGoal:
     """Done when the task is done; impossible when the episode does not require it (its
     object is absent). Starting aims the copy's ``target`` observation at the object."""
 
-    __slots__ = ("view", "task", "obj", "version")
+    __slots__ = ("world", "copy", "task", "obj", "version")
 
-    def __init__(self, view: CopyView, task: int, obj: int, version: list[int]) -> None:
-        self.view, self.task, self.obj, self.version = view, task, obj, version
+    def __init__(self, world: World, copy: int, task: int, obj: int, version: list[int]) -> None:
+        self.world, self.copy, self.task, self.obj, self.version = world, copy, task, obj, version
 
     def start(self) -> None:
         if self.obj >= 0:
-            self.view.set_target_at(self.obj)
+            self.world.set_target(self.copy, self.obj)
             self.version[0] += 1
 
     def reached(self) -> bool:
-        return self.view.task_done_at(self.task)
+        return bool(self.world.state.done[self.copy, self.task])
 
     def impossible(self) -> bool:
-        return not self.view.task_required_at(self.task)
+        return not self.world.state.required[self.copy, self.task]
 
 
 class HoldGoal:
@@ -188,21 +192,21 @@ class HoldGoal:
     (absent from this episode, or gone) and not held. Starting aims the copy's ``target``
     observation at the item."""
 
-    __slots__ = ("view", "item", "obj", "version")
+    __slots__ = ("world", "copy", "item", "obj", "version")
 
-    def __init__(self, view: CopyView, item: int, obj: int, version: list[int]) -> None:
-        self.view, self.item, self.obj, self.version = view, item, obj, version
+    def __init__(self, world: World, copy: int, item: int, obj: int, version: list[int]) -> None:
+        self.world, self.copy, self.item, self.obj, self.version = world, copy, item, obj, version
 
     def start(self) -> None:
-        self.view.set_target_at(self.obj)
+        self.world.set_target(self.copy, self.obj)
         self.version[0] += 1
 
     def reached(self) -> bool:
-        return self.view.holding_at(self.item)
+        return bool(self.world.state.holding[self.copy, self.item])
 
     def impossible(self) -> bool:
-        view = self.view
-        return not view.visible_at(self.obj) and not view.holding_at(self.item)
+        state = self.world.state
+        return not state.visible[self.copy, self.obj] and not state.holding[self.copy, self.item]
 
 
 class CompleteGoal:
@@ -260,9 +264,8 @@ class GoalFactory:
             if target not in self.item_names:
                 valid = ", ".join(self.item_names) or "none in this scenario"
                 raise ValueError(f"goal 'hold': {target!r} is not an item (valid: {valid})")
-            view = world.view(copy)
             obj = world.object_index(target)
-            return HoldGoal(view, world.item_index(target), obj, self.sim.version)
+            return HoldGoal(world, copy, world.item_index(target), obj, self.sim.version)
         elif predicate == "task":
             if target not in self.task_names:
                 valid = ", ".join(self.task_names)
@@ -271,5 +274,4 @@ class GoalFactory:
         else:
             valid = ", ".join(GOAL_PREDICATES)
             raise ValueError(f"unknown goal {predicate!r} (valid: {valid})")
-        view = world.view(copy)
-        return ReachGoal(view, world.task_index(task), obj, self.sim.version)
+        return ReachGoal(world, copy, world.task_index(task), obj, self.sim.version)

@@ -1,0 +1,341 @@
+"""The episode loop: one control step of every copy, and how episodes end and restart.
+
+One control step (DESIGN.md, "Execution with learning nodes"), the same for training and
+evaluation (``EpisodeLoop.tick`` and ``_advance``):
+
+1. every brain starts a new control step; the tree of every copy whose episode counts is
+   ticked once (learning nodes register decision requests and return RUNNING);
+2. option brains answer their requests (one batched ``act`` each) and the trees of the
+   copies whose option node just received its choice are ticked again, at the same simulated
+   time, so that choosing a child never costs the copy a step; this repeats while new option
+   requests appear, at most ``max_rounds`` times (nested options need one round per level,
+   and a child that finishes at once needs another; requests left after the last round are
+   answered too, and the tree takes its choice on the next control step); then every brain
+   answers what is left (action brains: the copies' controls for this step);
+3. a copy whose root returned SUCCESS or FAILURE is marked finished (its clock stops);
+4. scripted answerers (the ``Navigator`` of ``MoveTo``) write their actions, the actions
+   become the controls and the world steps;
+5. while learning, the per-step rewards (costs, and the events of ``EVENTS``: new wall
+   contacts, broken rules, completed tasks, picked items) go to the learning nodes that
+   acted.
+
+A tree ticked again in step 2 re-runs, at the same simulated time, whatever its parents tick
+before the option node: conditions, reactive re-checks and decorators see an unchanged world
+and give the same answers; learning action nodes ask only once per control step. A node
+with a side effect per tick (a script incrementing a counter) placed before an option node
+would see it twice in such a step.
+
+The two jobs count episodes differently:
+
+- training (``step``): every copy plays all the time. A copy's episode ends when its tree's
+  root returns SUCCESS or FAILURE (score and time are taken at that tick), at the world's
+  time limit, or after ``max_episode_steps``; its tree is halted (running learning nodes end
+  truncated), every closed transition goes to the learners, and the copy is reset in place,
+  so its tree starts again on the next step.
+- evaluation (``run``): exactly ``episodes`` episodes, without favouring short ones.
+  The run plays episodes ``first_episode`` to ``first_episode + episodes - 1``, every one to
+  its end (the world finishes it: tree done, every task done, or the time limit); each draws
+  its placement and every other random number from (seed, episode index)
+  (``sim.episode_seeds``). Results are stored by episode index, so the same tree and seed give
+  the same number for every episode whatever the copy count, and two trees evaluated with
+  one seed are paired episode by episode. A copy with no episode left to start stops
+  counting: its tree is no longer ticked.
+
+Trees with learning nodes are halted and reused when their copy restarts (their nodes own
+slots of the brains); trees of normal nodes are built anew (``rebuild``), so each episode
+starts with a fresh blackboard.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from mdrlbt.bt.status import Status
+from mdrlbt.bt.tree import Tree
+from mdrlbt.learning.brain import EVENTS, Brain, BrainKind
+
+DEFAULT_MAX_ROUNDS = 8
+
+
+class DecisionSource(Protocol):
+    """Answers scripted requests (``MoveTo``'s navigator) between the ticks and the step."""
+
+    def answer(self) -> None: ...
+
+
+class ScenarioWorld(Protocol):
+    """What the loop needs of a world of ``n_envs`` copies (arrays over copies)."""
+
+    n_envs: int
+
+    def set_actions(self, actions: np.ndarray) -> None: ...
+
+    def step(self) -> None: ...
+
+    def reset(self, copies: np.ndarray) -> None: ...
+
+    def mark_finished(self, mask: np.ndarray) -> None: ...
+
+    def times(self) -> np.ndarray:
+        """Simulated seconds of each copy's episode."""
+        ...
+
+    def scores(self) -> np.ndarray: ...
+
+    def event_counts(self) -> np.ndarray:
+        """(n_envs, len(EVENTS)): each copy's count of every rewarded event in its episode so
+        far (counts that only grow within an episode)."""
+        ...
+
+    def timed_out(self) -> np.ndarray: ...
+
+
+class MeasuredWorld(ScenarioWorld, Protocol):
+    """What ``run`` reads besides: the episode state and the episode numbering."""
+
+    state: Any
+    episode: npt.NDArray[np.int64]
+    """The index of every copy's current episode."""
+
+    def reset(self, copies: np.ndarray, first_episode: int | None = None) -> None:
+        """Start the next episodes (from ``first_episode`` on when given) in ``copies``."""
+
+
+@dataclass(frozen=True, slots=True)
+class EpisodeResults:
+    """Training episodes that ended in one control step (one entry per copy)."""
+
+    copies: np.ndarray
+    scores: np.ndarray
+    times: np.ndarray
+    succeeded: np.ndarray
+    timed_out: np.ndarray
+    """Ended at the time limit, the tree still running."""
+
+
+@dataclass(frozen=True)
+class EpisodeLog:
+    """Every measured episode's results, in episode order."""
+
+    scores: npt.NDArray[np.float64]
+    times: npt.NDArray[np.float64]
+    completed: npt.NDArray[np.bool_]
+    """Whether every task the episode required was done."""
+    wall_contacts: npt.NDArray[np.int64]
+    violations: npt.NDArray[np.int64]
+    """(E, 3) broken rules by kind: hazard, wrong item, order (``task_rules.VIOLATIONS``)."""
+
+
+def finished(statuses: np.ndarray) -> np.ndarray:
+    """Mask of copies whose root returned SUCCESS or FAILURE."""
+    return (statuses == Status.SUCCESS) | (statuses == Status.FAILURE)
+
+
+class EpisodeLoop:
+    def __init__(
+        self,
+        world: ScenarioWorld,
+        trees: Sequence[Tree],
+        brains: Sequence[Brain],
+        action_out: np.ndarray,
+        max_episode_steps: int,
+        answerers: Sequence[DecisionSource] = (),
+        ledger: np.ndarray | None = None,
+        rebuild: Callable[[int], Tree] | None = None,
+        learning: bool = True,
+        max_rounds: int = DEFAULT_MAX_ROUNDS,
+    ) -> None:
+        self.world = world
+        self.trees = list(trees)
+        self.brains = list(brains)
+        self.option_brains = [b for b in self.brains if b.kind is BrainKind.OPTION]
+        self.action_out = action_out
+        self.max_episode_steps = max_episode_steps
+        self.answerers = list(answerers)
+        self.ledger = ledger
+        self.rebuild = rebuild
+        self.learning = learning
+        """Route the per-step rewards to the brains (off when evaluating: nothing learns)."""
+        self.max_rounds = max_rounds
+        n = world.n_envs
+        self.copies = np.arange(n)
+        self.statuses = np.zeros(n, dtype=np.int8)
+        self.rounds_used = 0
+        self.counting = np.ones(n, dtype=bool)
+        """Copies whose episodes are ticked and counted (``run`` stops the spare ones)."""
+        self.episode_steps = np.zeros(n, dtype=np.int64)
+        self._counts = world.event_counts().astype(np.float64) if learning else None
+        self._onsets = np.zeros((n, len(EVENTS)))
+        self.total_steps = 0
+        """Control steps summed over copies (training's step counter, as ML-Agents')."""
+        self.steps = 0
+        """Control steps taken."""
+
+    # -- one control step --------------------------------------------------------------------
+    def tick(self, copies: np.ndarray) -> np.ndarray:
+        """Tick the trees of ``copies`` (indices) for one control step and answer every
+        decision request; returns every copy's last root status (``Status`` values)."""
+        for brain in self.brains:
+            brain.new_control_step()
+        trees, statuses = self.trees, self.statuses
+        for copy in copies.tolist():
+            statuses[copy] = trees[copy].tick_once()
+        self.rounds_used = 0
+        for _ in range(self.max_rounds):
+            again = self._answer_options()
+            if again is None:
+                break
+            self.rounds_used += 1
+            for copy in again.tolist():
+                statuses[copy] = trees[copy].tick_once()
+        for brain in self.brains:
+            brain.answer()
+        return statuses
+
+    def _answer_options(self) -> np.ndarray | None:
+        answered: list[np.ndarray] = []
+        for brain in self.option_brains:
+            if brain.has_requests:
+                slots = brain.answer()
+                if slots.size:
+                    answered.append(brain.slot_copy[slots])
+        if not answered:
+            return None
+        return np.unique(np.concatenate(answered))
+
+    def _advance(self) -> None:
+        """The actions of this control step become the controls; the world steps; while
+        learning, the per-step rewards go to the brains."""
+        world = self.world
+        for answerer in self.answerers:
+            answerer.answer()
+        world.set_actions(self.action_out)
+        world.step()
+        self.steps += 1
+        if self.learning:
+            onsets = self._onsets
+            np.subtract(world.event_counts(), self._counts, out=onsets)
+            self._counts += onsets
+            for brain in self.brains:
+                brain.after_world_step(onsets)
+
+    # -- training ------------------------------------------------------------------------------
+    def step(self) -> EpisodeResults | None:
+        """One control step of every copy; returns the episodes that ended in it, if any
+        (their copies are restarted)."""
+        world = self.world
+        statuses = self.tick(self.copies)
+        tree_done = finished(statuses)
+        if tree_done.any():
+            world.mark_finished(tree_done)
+            done_scores = world.scores()[tree_done]
+            done_times = world.times()[tree_done]
+        self._advance()
+        self.episode_steps += 1
+        self.total_steps += world.n_envs
+        out_of_time = world.timed_out() | (self.episode_steps >= self.max_episode_steps)
+        ended = tree_done | out_of_time
+        if not ended.any():
+            return None
+        scores = world.scores().copy()
+        times = world.times().copy()
+        if tree_done.any():
+            scores[tree_done] = done_scores
+            times[tree_done] = done_times
+        copies = np.flatnonzero(ended)
+        succeeded = statuses[copies] == Status.SUCCESS
+        self.end_episodes(copies)
+        self.begin_episodes(copies)
+        done = tree_done[copies]
+        return EpisodeResults(copies, scores[copies], times[copies], succeeded & done, ~done)
+
+    def end_episodes(self, copies: np.ndarray) -> None:
+        """Halt the trees of ``copies`` (their running learning nodes end truncated) and hand
+        every closed transition to the learners; trees of normal nodes are built anew."""
+        trees = self.trees
+        if self.rebuild is not None:
+            for copy in copies.tolist():
+                trees[copy] = self.rebuild(copy)
+        else:
+            for copy in copies.tolist():
+                trees[copy].halt()
+        for brain in self.brains:
+            brain.flush()
+
+    def begin_episodes(self, copies: np.ndarray, first_episode: int | None = None) -> None:
+        """Reset ``copies`` in place (the next episodes, from ``first_episode`` on when given);
+        their trees start again on the next step."""
+        if first_episode is None:
+            self.world.reset(copies)
+        else:
+            self.world.reset(copies, first_episode=first_episode)  # type: ignore[call-arg]
+        if self.ledger is not None:
+            self.ledger[copies] = 0.0
+        self.episode_steps[copies] = 0
+        if self._counts is not None:
+            self._counts[copies] = self.world.event_counts()[copies]
+
+    # -- evaluation ----------------------------------------------------------------------------
+    def measure_step(self) -> npt.NDArray[np.intp]:
+        """One control step of the counting copies; returns those whose episode ended (their
+        results are in the world's state until they are reset)."""
+        world, counting = self.world, self.counting
+        statuses = self.tick(np.flatnonzero(counting))
+        done_by_tree = finished(statuses) & counting
+        if done_by_tree.any():
+            world.mark_finished(done_by_tree)
+        self._advance()
+        return np.flatnonzero(counting & world.state.finished)  # type: ignore[attr-defined]
+
+    def run(
+        self,
+        episodes: int,
+        on_progress: Callable[[int], None] | None = None,
+        first_episode: int = 0,
+    ) -> EpisodeLog:
+        """Play episodes ``first_episode`` to ``first_episode + episodes - 1`` over the
+        world's copies (see the module docstring); results in episode order."""
+        world: Any = self.world
+        n = world.n_envs
+        if episodes < 1:
+            raise ValueError(f"episodes must be at least 1, got {episodes}")
+        if first_episode < 0:
+            raise ValueError(f"first_episode must be at least 0, got {first_episode}")
+        everyone = np.arange(n)
+        self.end_episodes(everyone)
+        self.begin_episodes(everyone, first_episode=first_episode)
+        started = min(n, episodes)
+        self.counting[:] = everyone < started
+        scores = np.empty(episodes)
+        times = np.empty(episodes)
+        completed = np.empty(episodes, dtype=bool)
+        walls = np.empty(episodes, dtype=np.int64)
+        violations = np.empty((episodes, world.state.violations.shape[1]), dtype=np.int64)
+        recorded = 0
+        state = world.state
+        while recorded < episodes:
+            ended = self.measure_step()
+            if len(ended) == 0:
+                continue
+            slots = world.episode[ended] - first_episode
+            scores[slots] = world.scores()[ended]
+            times[slots] = state.time[ended]
+            completed[slots] = state.succeeded[ended]
+            walls[slots] = state.wall_contacts[ended]
+            violations[slots] = state.violations[ended]
+            recorded += len(ended)
+            more = min(len(ended), episodes - started)
+            self.counting[ended[more:]] = False
+            if more:
+                again = ended[:more]
+                self.end_episodes(again)
+                self.begin_episodes(again)  # they take the next episodes, in copy order
+                started += more
+            if on_progress is not None:
+                on_progress(recorded)
+        return EpisodeLog(scores, times, completed, walls, violations)
