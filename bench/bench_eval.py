@@ -23,7 +23,7 @@ import statistics
 import time
 from pathlib import Path
 
-from mdrlbt.evaluate import prepare
+from mdrlbt.evaluation import prepare
 from mdrlbt.run.prepare import PreparedRun
 
 TREE = str(Path(__file__).resolve().parents[1] / "trees" / "exp1_bt.yaml")

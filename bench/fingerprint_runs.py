@@ -108,7 +108,7 @@ def log_hash(log: Any) -> str:
 
 def render_hash(path: str) -> str:
     try:
-        from mdrlbt.evaluation.render import record_episode
+        from mdrlbt.evaluation.episode_gif import record_episode
     except ImportError:
         from mdrlbt.render import record_episode
     trace, _world = record_episode(path, seed=0)

@@ -3,7 +3,7 @@ own package and the packages of lower layers, and packages import each other in 
 (imports under ``if TYPE_CHECKING:`` are left out of the cycle check only).
 
 An import is an ``import``/``from`` statement anywhere in a module (inside functions too) or
-a string naming a module of a package (``importlib.import_module("mdrlbt.train")``, a lazy
+a string naming a module of a package (``importlib.import_module("mdrlbt.cli")``, a lazy
 factory's module path); docstrings are prose and not read.
 """
 
@@ -26,10 +26,9 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("node_kinds",),  # every node kind a tree may name, gathered from the layers below
     ("compiler",),  # document -> checks (scenario checks too) -> blueprint
     ("testing", "recording"),  # trees built in code; recorded episodes, traces, the viewer
+    ("run",),  # the run path: prepare a tree, world and brains; the one episode loop
     ("training",),  # training runs
-    ("train",),  # the training entry points
-    ("evaluate",),  # evaluation of a tree or a trained run
-    ("render", "report"),  # an episode drawn as a GIF; tables and figures of an evaluation
+    ("evaluation",),  # a tree or a trained run measured; its reports and GIFs
     ("experiment",),  # results tables: train and evaluate every row
     ("export",),  # trained runs as ONNX brains, BehaviorTree.CPP XML and a manifest
     ("cli",),  # the commands
@@ -37,13 +36,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 """Bottom first. A module may import its own package and those of lower layers; packages of
 one layer are independent of each other."""
 
-KNOWN_UPWARD: frozenset[tuple[str, str]] = frozenset(
-    {
-        # The run path is being untangled (issue 12): a trained run builds its evaluation
-        # loop from the evaluation module above it. Remove each entry with its import.
-        ("mdrlbt.training.trained", "mdrlbt.evaluate"),
-    }
-)
+KNOWN_UPWARD: frozenset[tuple[str, str]] = frozenset()
 """Upward imports that remain, each as (importing module, imported module)."""
 
 LAYER_OF = {package: level for level, packages in enumerate(LAYERS) for package in packages}
@@ -67,7 +60,7 @@ class Import:
 
 
 def package_of(module: str) -> str:
-    """``mdrlbt.dsl.model`` -> ``dsl``; ``mdrlbt.train`` -> ``train``."""
+    """``mdrlbt.dsl.model`` -> ``dsl``; ``mdrlbt.intervals`` -> ``intervals``."""
     parts = module.split(".")
     return parts[1] if len(parts) > 1 else ""
 

@@ -120,8 +120,8 @@ def eval_command(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.evaluate import EvalSummary, copies_for, prepare
-    from mdrlbt.report import plot_distributions, summary_json, summary_table
+    from mdrlbt.evaluation import EvalSummary, copies_for, prepare
+    from mdrlbt.evaluation.report import plot_distributions, summary_json, summary_table
     from mdrlbt.rl.errors import CheckpointError
     from mdrlbt.training.run_dir import RunDirError
 
@@ -178,7 +178,7 @@ def render_command(
 ) -> None:
     """Draw one episode of a tree or a trained run from above as an animated GIF."""
     from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.render import render_episode
+    from mdrlbt.evaluation.episode_gif import render_episode
     from mdrlbt.rl.errors import CheckpointError
     from mdrlbt.training.run_dir import RunDirError
 

@@ -4,7 +4,7 @@ With no TREE it trains the default tree (``trees/exp1_bt_ppo.yaml``) into ``runs
 on a short budget, so a first ``mdrlbt train && mdrlbt eval runs/default`` shows a trained
 tree within minutes. A tree's run directory defaults to ``runs/<tree file stem>`` and its
 budget to the largest ``max_steps`` its brains set (as ML-Agents trains); brains that set
-none follow the budget (``mdrlbt.training.budget``).
+none follow the budget (``mdrlbt.run.budget``).
 
 Exit codes (``mdrlbt.exit_codes``): 0 trained, 2 a bad tree (file:line:col diagnostics), a
 run directory that cannot be used or a checkpoint that cannot be read (one line saying what

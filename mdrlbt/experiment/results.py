@@ -30,7 +30,7 @@ class UnitResult:
     seed: int
     config: dict[str, Any]
     greedy: dict[str, Any]
-    """``mdrlbt.evaluate.EvalSummary.as_json()`` of the greedy evaluation."""
+    """``mdrlbt.evaluation.EvalSummary.as_json()`` of the greedy evaluation."""
     stochastic: dict[str, Any] | None
     """The same with sampled actions; ``None`` for a tree without policies (it would play
     the same episodes the same way)."""

@@ -9,7 +9,7 @@ Rows run in dependency order (``plan.run_order``), each seed of a row in turn (a
    ``init_from`` rows train a copy of their tree (``OUT/trees/ROW/seed_S.yaml``) whose
    brains point at the same seed of the rows they start from (with ``steps: 0`` they are
    only initialised, then evaluated);
-3. the unit is evaluated with ``mdrlbt.evaluate.evaluate`` on its block of the episodes
+3. the unit is evaluated with ``mdrlbt.evaluation.evaluate`` on its block of the episodes
    (``plan.episode_block``), with the table's one evaluation seed: greedy, and for a row
    with policies also with sampled actions; then its result is written (``results``).
 
@@ -118,7 +118,7 @@ def _attempt(
 
 
 def _run_unit(loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report) -> None:
-    from mdrlbt.evaluate import evaluate
+    from mdrlbt.evaluation import evaluate
 
     row = unit.row
     run_dir: Path | None = None

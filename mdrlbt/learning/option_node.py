@@ -24,7 +24,7 @@ the node starts (see ``plans``).
 No decision costs the copy a control step: when the node needs a decision it registers a
 request and returns RUNNING without ticking a child; the control loop answers all option
 requests in one batch per brain and re-ticks those trees within the same control step
-(``control_loop``).
+(``run.episodes``).
 """
 
 from __future__ import annotations

@@ -92,7 +92,7 @@ class SetNearest(ActionNode):
         if world is None:
             raise RuntimeError(
                 f"{self.label} needs a scenario: build its tree with a TreeContext "
-                "(mdrlbt.evaluate does) as the context"
+                "(mdrlbt.run.prepare does) as the context"
             )
         self._resolve()
         chosen = nearest_worth_visiting(world, copy, self.indices)

@@ -109,7 +109,7 @@ class _ScenarioLeaf:
             if context is None:
                 raise RuntimeError(
                     f"{self.label} needs a scenario: build its tree with a TreeContext "
-                    "(mdrlbt.evaluate does) as the context"
+                    "(mdrlbt.run.prepare does) as the context"
                 )
             self.bind(context)
         return self.item
@@ -216,7 +216,7 @@ class MoveTo(_ScenarioLeaf, ActionNode):
     def fetch(self, context: TreeContext) -> None:
         if context.navigator is None:
             raise RuntimeError(
-                f"{self.label} needs a Navigator in its TreeContext (mdrlbt.evaluate makes one)"
+                f"{self.label} needs a Navigator in its TreeContext (mdrlbt.run.prepare makes one)"
             )
         world = context.world
         self.navigator = context.navigator

@@ -1,8 +1,12 @@
-"""Training and loading trained runs: ``train`` (the CLI's ``mdrlbt train``) and
-``load_run`` (a run with its checkpoint, ready to be evaluated)."""
+"""Training runs: ``train`` (the CLI's ``mdrlbt train``) steps the run path's episode loop
+until its budget is spent, with checkpoints (``learning.checkpoints``), resuming and
+``--init-from`` (``init_from``), metrics and TensorBoard (``metrics``), hints for brains that
+do not improve (``hints``), training curves (``curves``) and the run directory it writes
+(``run_dir``, read by evaluation too).
+
+Layers: above ``run``; evaluation, the experiment tables and the commands call it."""
 
 from mdrlbt.training.run_dir import RunDirError
-from mdrlbt.training.trained import TrainedRun, load_run
 from mdrlbt.training.trainer import DEFAULT_TREE, Progress, RunResult, train
 
 __all__ = [
@@ -10,7 +14,5 @@ __all__ = [
     "Progress",
     "RunDirError",
     "RunResult",
-    "TrainedRun",
-    "load_run",
     "train",
 ]

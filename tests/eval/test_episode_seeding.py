@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.world import World
 
 TREES = Path(__file__).resolve().parents[2] / "trees"

@@ -11,7 +11,7 @@ import typer
 from typer.testing import CliRunner
 
 from mdrlbt.cli.eval_render import register
-from mdrlbt.evaluate import evaluate, prepare
+from mdrlbt.evaluation import evaluate, prepare
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 EXP1 = str(TREES / "exp1_bt.yaml")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from PIL import Image
 
-from mdrlbt.render import EpisodeTrace, record_episode, write_topdown_gif
+from mdrlbt.evaluation.episode_gif import EpisodeTrace, record_episode, write_topdown_gif
 
 EXP1 = str(Path(__file__).resolve().parents[2] / "trees" / "exp1_bt.yaml")
 

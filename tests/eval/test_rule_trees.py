@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.task_rules import HAZARD, ORDER, WRONG_ITEM
 
 TREES = Path(__file__).resolve().parents[2] / "trees"

@@ -16,7 +16,7 @@ import torch
 
 from mdrlbt.cli import main
 from mdrlbt.dsl.diagnostics import DiagnosticError
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.experiment import load_table
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import run_experiment

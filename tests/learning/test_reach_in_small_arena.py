@@ -8,7 +8,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.world import SCENARIOS_DIR
 from mdrlbt.training import Progress, train
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR
 from mdrlbt.training import train
 

@@ -12,9 +12,10 @@ import pytest
 import torch
 
 from mdrlbt.dsl.diagnostics import DiagnosticError
+from mdrlbt.evaluation import load_run
 from mdrlbt.learning.checkpoints import latest_checkpoint, read_checkpoint
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.training import RunDirError, load_run, train
+from mdrlbt.training import RunDirError, train
 
 TREE = """\
 mdrlbt: 1
@@ -151,7 +152,7 @@ def test_run_directory_holds_config_tree_metrics_and_tensorboard(
 
 
 def test_evaluate_measures_a_run_directory(tree: Path, tmp_path: Path) -> None:
-    from mdrlbt.evaluate import evaluate
+    from mdrlbt.evaluation import evaluate
 
     train(tree, 200, tmp_path / "run", **RUN)
     summary, log = evaluate(str(tmp_path / "run"), episodes=6, seed=0, envs=3)

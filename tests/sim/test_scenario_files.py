@@ -12,7 +12,7 @@ import pytest
 from mdrlbt.compiler.scenario_checks import scenario_checks, scenario_task_file
 from mdrlbt.dsl.diagnostics import DiagnosticError
 from mdrlbt.dsl.loader import load_document
-from mdrlbt.evaluate import evaluate
+from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR, find_task_file
 from mdrlbt.sim.task_loader import load_task
 from mdrlbt.sim.world import World

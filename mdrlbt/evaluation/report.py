@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from rich.table import Table
 
-    from mdrlbt.evaluate import EpisodeLog, EvalSummary
+    from mdrlbt.evaluation.evaluate import EvalSummary
+    from mdrlbt.run.episodes import EpisodeLog
 
 
 def summary_table(summary: EvalSummary) -> Table:

@@ -4,7 +4,7 @@ Evaluation builds a fresh world and fresh trees, loads every brain from the run'
 checkpoint (or a given one) and runs them without learning, greedy (``deterministic``) or
 sampling from the policies, each copy's actions from its episode's own noise stream
 (``episode_seeds``), so a stochastic evaluation too plays every episode alike at any copy
-count (``run.prepare`` with ``Acting``); ``mdrlbt.evaluate`` counts the episodes.
+count (``run.prepare`` with ``Acting``); ``evaluation.evaluate`` counts the episodes.
 """
 
 from __future__ import annotations

@@ -108,7 +108,7 @@ def prepare(
     normal nodes as written, or a training run directory with its brains acting from its
     latest checkpoint (or ``checkpoint``), greedy unless ``deterministic`` is false."""
     if Path(path).is_dir():
-        from mdrlbt.training.trained import load_run
+        from mdrlbt.evaluation.trained import load_run
 
         return load_run(path, checkpoint).prepare(envs, seed, deterministic)
     return run_prepare(path, envs, seed, brains=None, checks=(untrained_learning_nodes,))

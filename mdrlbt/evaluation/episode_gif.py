@@ -35,7 +35,7 @@ def record_episode(
 ) -> tuple[EpisodeTrace, Any]:
     """Run one episode of the tree (or trained run, at its latest checkpoint or
     ``checkpoint``) at ``path`` in a one-copy world; the trace and world."""
-    from mdrlbt.evaluate import prepare
+    from mdrlbt.evaluation.evaluate import prepare
 
     run = prepare(path, 1, seed, checkpoint=checkpoint)
     world = run.world
