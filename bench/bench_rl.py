@@ -24,9 +24,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _common import Measured, console, parse_flags, side_by_side, timed  # noqa: E402
 
 from mdrlbt.rl import presets  # noqa: E402
+from mdrlbt.rl.algorithms import make_learner  # noqa: E402
 from mdrlbt.rl.driver import action_space_of, evaluate, make_vector_env, train  # noqa: E402
 from mdrlbt.rl.gridworld import SparseGridWorld  # noqa: E402
-from mdrlbt.rl.learners import make_learner  # noqa: E402
 from mdrlbt.rl.transitions import ActionSpace, Decision  # noqa: E402
 
 SECTIONS = ("ppo", "sac", "dsac", "curiosity")

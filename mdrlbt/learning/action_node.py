@@ -13,7 +13,7 @@ tick while its goal neither holds nor has become impossible it asks its brain fo
 Per-step rewards (``step_penalty``, ``wall_penalty`` per new wall contact,
 ``violation_penalty`` per broken rule, ``task_reward`` per task completed and ``item_reward``
 per item picked up while the node runs; rewards, so costs are negative) are added by the brain
-after every physics step (``Brain.after_world_step``). Left out, they take the scenario's
+after every physics step (``ActionBrain.after_world_step``). Left out, they take the scenario's
 shaped reward for the node's goal: a ``complete`` node (the flat baseline) earns the task
 file's ``task_completed`` and ``item_picked`` on the way, as a flat agent of the gym env
 does. ``goal``/``target`` name a scenario predicate and its object (``reach`` ``victim``);
@@ -26,9 +26,7 @@ from dataclasses import dataclass
 
 from mdrlbt.bt.node import ActionNode
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
-from mdrlbt.learning.brain import Brain, BrainKind, StepRewards
-from mdrlbt.learning.node_types import REWARD_PORTS
-from mdrlbt.learning.runtime import (
+from mdrlbt.learning.attachment import (
     NO_REWARD_DEFAULTS,
     CopyLearning,
     Goal,
@@ -36,6 +34,10 @@ from mdrlbt.learning.runtime import (
     RewardDefaults,
     constant_ports,
 )
+from mdrlbt.learning.brains import ActionBrain
+from mdrlbt.learning.decision_requests import RequestQueue
+from mdrlbt.learning.node_types import REWARD_PORTS
+from mdrlbt.learning.rewards import StepRewards
 from mdrlbt.rl.config import NodeRewards
 
 
@@ -84,19 +86,20 @@ class LearnSettings:
 
 
 class Learn(LearningNode, ActionNode):
-    __slots__ = ("settings", "brain_ref", "slot", "goal_ref", "decisions")
+    __slots__ = ("settings", "brain_ref", "requests", "slot", "goal_ref", "decisions")
     learns_actions = True
 
     def setup(self) -> None:
         self.settings = LearnSettings.from_ports(self)
-        self.brain_ref: Brain | None = None
+        self.brain_ref: ActionBrain | None = None
+        self.requests: RequestQueue | None = None
         self.goal_ref: Goal | None = None
         self.slot = -1
         self.decisions = 0
 
     def attach(self, learning: CopyLearning) -> None:
         brain = learning.runtime.brain(self.settings.brain, self)
-        if brain.kind is not BrainKind.ACTION:
+        if not isinstance(brain, ActionBrain):
             raise ValueError(
                 f"{self.label}: brain {self.settings.brain!r} has no actions (it drives "
                 "learning composite nodes); give a Learn node a brain with 'actions:'"
@@ -114,6 +117,9 @@ class Learn(LearningNode, ActionNode):
         brain, goal, slot = self.brain_ref, self.goal_ref, self.slot
         if brain is None or goal is None:
             raise RuntimeError(f"{self.label} was ticked before its tree was attached")
+        requests = self.requests
+        if requests is None:  # the brain's queue exists once its learner is built
+            requests = self.requests = brain.requests
         if self.status is not RUNNING:  # a new option episode
             self.decisions = 0
             goal.start()
@@ -123,13 +129,13 @@ class Learn(LearningNode, ActionNode):
         if goal.impossible():
             brain.end(slot, terminated=True, bonus=self.settings.failure_reward)
             return FAILURE
-        if brain.requested_tick[slot] != brain.tick_id:
+        if requests.asked_at[slot] != requests.tick:  # the first tick of this control step
             limit = self.settings.max_steps
             if limit and self.decisions >= limit:
                 brain.end(slot, terminated=False)
                 return FAILURE
             self.decisions += 1
-        brain.request(slot)
+        requests.add(slot)
         return RUNNING
 
     def halt(self) -> None:

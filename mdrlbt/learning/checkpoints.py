@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brains import Brain
 from mdrlbt.rl.errors import CheckpointError
 
 FORMAT = "mdrlbt-checkpoint/1"

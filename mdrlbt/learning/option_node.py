@@ -36,16 +36,16 @@ import numpy as np
 
 from mdrlbt.bt.node import ControlNode
 from mdrlbt.bt.status import FAILURE, RUNNING, SUCCESS, Status
-from mdrlbt.learning.brain import Brain, BrainKind
-from mdrlbt.learning.node_types import LEARNING_MODES as MODES
-from mdrlbt.learning.node_types import REWARD_MODES
-from mdrlbt.learning.runtime import (
+from mdrlbt.learning.attachment import (
     CopyLearning,
     LearningNode,
     LearningRuntime,
     constant_ports,
     subtree_learns,
 )
+from mdrlbt.learning.brains import OptionBrain
+from mdrlbt.learning.node_types import LEARNING_MODES as MODES
+from mdrlbt.learning.node_types import REWARD_MODES
 
 
 @dataclass(frozen=True, slots=True)
@@ -99,7 +99,7 @@ class LearningComposite(LearningNode, ControlNode):
 
     def setup(self) -> None:
         self.settings = OptionSettings.from_ports(self)
-        self.brain_ref: Brain | None = None
+        self.brain_ref: OptionBrain | None = None
         self.runtime: LearningRuntime | None = None
         self.copy = -1
         self.slot = -1
@@ -115,7 +115,7 @@ class LearningComposite(LearningNode, ControlNode):
 
     def attach(self, learning: CopyLearning) -> None:
         brain = learning.runtime.brain(self.settings.brain, self)
-        if brain.kind is not BrainKind.OPTION or brain.space.size != len(self.children):
+        if not isinstance(brain, OptionBrain) or brain.space.size != len(self.children):
             raise ValueError(
                 f"{self.label} has {len(self.children)} children, so its brain "
                 f"{self.settings.brain!r} needs no 'actions:' and one choice per child"
@@ -153,14 +153,14 @@ class LearningComposite(LearningNode, ControlNode):
             if finished is not None:
                 return finished
             if self._plans():
-                following = brain.plans.advance(brain, self.slot) if brain.plans else -1
+                following = brain.advance_order(self.slot)
                 if following >= 0:
                     self._start_child(following)
 
     def _plans(self) -> bool:
         return self.settings.mode == "order"
 
-    def _begin(self, brain: Brain) -> None:
+    def _begin(self, brain: OptionBrain) -> None:
         self.available[:] = True
         self.current = -1
         self.awaiting = False
@@ -170,29 +170,29 @@ class LearningComposite(LearningNode, ControlNode):
         assert self.runtime is not None
         self.current = index
         self.child_started = float(self.runtime.time[self.copy])
-        self.ledger_at_start = self.ledger_seen = float(self.runtime.ledger[self.copy])
+        self.ledger_at_start = self.ledger_seen = float(self.runtime.ledger.earned[self.copy])
         self.discounted = 0.0
 
-    def _gather(self, brain: Brain) -> None:
+    def _gather(self, brain: OptionBrain) -> None:
         """``discounted``: add what the child earned since the last tick, discounted by the
         control steps before it was earned (the rewards of step j arrive at tick j + 1)."""
         assert self.runtime is not None
-        ledger = float(self.runtime.ledger[self.copy])
+        ledger = float(self.runtime.ledger.earned[self.copy])
         if ledger != self.ledger_seen:
-            earned_at = max(int(brain.pending_steps[self.slot]) - 1, 0)
+            earned_at = max(int(brain.transitions.steps[self.slot]) - 1, 0)
             self.discounted += self.gamma**earned_at * (ledger - self.ledger_seen)
             self.ledger_seen = ledger
 
-    def _time_reward(self, brain: Brain, seconds: float) -> float:
+    def _time_reward(self, brain: OptionBrain, seconds: float) -> float:
         """f1: the time reward of the child's run, summed or discounted per control step."""
         rate = self.settings.time_reward
-        steps = int(brain.pending_steps[self.slot])
+        steps = int(brain.transitions.steps[self.slot])
         if self.settings.reward_mode == "sum" or steps == 0 or self.gamma == 1.0:
             return rate * seconds
         per_step = rate * seconds / steps
         return per_step * (1.0 - self.gamma**steps) / (1.0 - self.gamma)
 
-    def _finish_child(self, brain: Brain, child_status: Status) -> Status | None:
+    def _finish_child(self, brain: OptionBrain, child_status: Status) -> Status | None:
         """Reward the finished child's decision (eq. 11); return the node's status if it ends."""
         assert self.runtime is not None
         settings, index = self.settings, self.current
@@ -202,7 +202,7 @@ class LearningComposite(LearningNode, ControlNode):
             self._gather(brain)
             reward += self.discounted
         elif self.child_learns[index]:
-            reward += float(self.runtime.ledger[self.copy]) - self.ledger_at_start
+            reward += float(self.runtime.ledger.earned[self.copy]) - self.ledger_at_start
         elif child_status is SUCCESS:
             reward += settings.success_value
         elif child_status is FAILURE:
@@ -216,7 +216,7 @@ class LearningComposite(LearningNode, ControlNode):
             return self._end(brain, self.all_done)
         return None
 
-    def _end(self, brain: Brain, status: Status) -> Status:
+    def _end(self, brain: OptionBrain, status: Status) -> Status:
         brain.end(self.slot, terminated=True)
         self.halt_children(0)
         self.status = status

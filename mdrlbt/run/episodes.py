@@ -57,7 +57,8 @@ import numpy.typing as npt
 
 from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brain import EVENTS, Brain, BrainKind
+from mdrlbt.learning.brains import Brain, OptionBrain
+from mdrlbt.learning.rewards import EVENTS, RewardLedger
 
 DEFAULT_MAX_ROUNDS = 8
 
@@ -145,7 +146,7 @@ class EpisodeLoop:
         action_out: np.ndarray,
         max_episode_steps: int,
         answerers: Sequence[DecisionSource] = (),
-        ledger: np.ndarray | None = None,
+        ledger: RewardLedger | None = None,
         rebuild: Callable[[int], Tree] | None = None,
         learning: bool = True,
         max_rounds: int = DEFAULT_MAX_ROUNDS,
@@ -153,7 +154,7 @@ class EpisodeLoop:
         self.world = world
         self.trees = list(trees)
         self.brains = list(brains)
-        self.option_brains = [b for b in self.brains if b.kind is BrainKind.OPTION]
+        self.option_brains = [b for b in self.brains if isinstance(b, OptionBrain)]
         self.action_out = action_out
         self.max_episode_steps = max_episode_steps
         self.answerers = list(answerers)
@@ -275,7 +276,7 @@ class EpisodeLoop:
         else:
             self.world.reset(copies, first_episode=first_episode)  # type: ignore[call-arg]
         if self.ledger is not None:
-            self.ledger[copies] = 0.0
+            self.ledger.clear(copies)
         self.episode_steps[copies] = 0
         if self._counts is not None:
             self._counts[copies] = self.world.event_counts()[copies]

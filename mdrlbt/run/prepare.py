@@ -33,11 +33,10 @@ from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError
 from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.learning.action_node import Learn
-from mdrlbt.learning.brain import Brain, BrainKind, BrainSpec
+from mdrlbt.learning.attachment import LearningRuntime, attach_brains
+from mdrlbt.learning.brains import Brain, BrainKind, BrainSpec, learner_factory
 from mdrlbt.learning.defaults import with_defaults
-from mdrlbt.learning.learners import learner_factory
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
-from mdrlbt.learning.runtime import LearningRuntime, attach_brains
 from mdrlbt.node_kinds import default_registry
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.run.budget import follow_budget, run_budget

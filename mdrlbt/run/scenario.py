@@ -19,8 +19,9 @@ from __future__ import annotations
 import numpy as np
 
 from mdrlbt.bt.node import TreeNode
-from mdrlbt.learning.brain import EVENTS, Brain
-from mdrlbt.learning.runtime import Goal
+from mdrlbt.learning.attachment import Goal
+from mdrlbt.learning.brains import Brain
+from mdrlbt.learning.rewards import EVENTS
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.scenario_catalog import ACTION_SPACES, GOAL_PREDICATES
 from mdrlbt.sim.world import World

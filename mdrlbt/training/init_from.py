@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.checkpoints import latest_checkpoint, load_weights, read_checkpoint
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.training.run_dir import RunDirError

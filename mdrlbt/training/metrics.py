@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brains import Brain
 from mdrlbt.run.episodes import EpisodeResults
 
 METRICS_FILE = "metrics.csv"

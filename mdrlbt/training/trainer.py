@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.checkpoints import (
     checkpoint_path,
     read_checkpoint,

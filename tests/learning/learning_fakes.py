@@ -13,10 +13,10 @@ from mdrlbt.bt.node import ActionNode, TreeNode
 from mdrlbt.bt.ports import Constant
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brain import EVENTS, Brain, BrainKind, BrainSpec
-from mdrlbt.learning.learners import learner_factory
+from mdrlbt.learning.attachment import CopyLearning, LearningRuntime, attach_brains
+from mdrlbt.learning.brains import Brain, BrainKind, BrainSpec, learner_factory
 from mdrlbt.learning.observers import ArrayObserver, Observer
-from mdrlbt.learning.runtime import CopyLearning, LearningRuntime, attach_brains
+from mdrlbt.learning.rewards import EVENTS
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.run.episodes import EpisodeLoop

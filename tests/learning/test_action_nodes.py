@@ -19,7 +19,7 @@ from mdrlbt.bt.decorators import ForceSuccess
 from mdrlbt.bt.sequences import Sequence
 from mdrlbt.bt.timing import Timeout
 from mdrlbt.learning.action_node import Learn
-from mdrlbt.learning.brain import BrainKind
+from mdrlbt.learning.brains import BrainKind
 from mdrlbt.rl.transitions import ActionSpace
 
 MOVE4 = ActionSpace(True, 4)
@@ -146,7 +146,7 @@ def test_success_adds_the_bonus_to_a_terminal_transition() -> None:
     learner = run.brains["nav"].learner
     assert learner.column("terminated").tolist() == [False, True]
     assert learner.column("rewards").tolist() == [-0.5, 1.5]
-    assert run.runtime.ledger.tolist() == [0.0]  # cleared by the reset
+    assert run.runtime.ledger.earned.tolist() == [0.0]  # cleared by the reset
 
 
 def test_reward_constants_come_from_the_node_then_the_brain_then_the_defaults() -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mdrlbt.learning.brain import BrainKind
+from mdrlbt.learning.brains import BrainKind
 from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.rl.config import BrainSettings
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from learning_fakes import settings
 
-from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.brains import ActionBrain, BrainKind, BrainSpec
 from mdrlbt.learning.observers import ArrayObserver
+from mdrlbt.learning.rewards import RewardLedger
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 
@@ -38,10 +39,15 @@ class CountingLearner:
         return {}
 
 
-def action_brain(copies: int = 3) -> tuple[Brain, CountingLearner, np.ndarray]:
+def _brain(world_obs_size: int, copies: int) -> ActionBrain:
+    spec = BrainSpec("nav", settings(), BrainKind.ACTION, ActionSpace(True, 4), world_obs_size)
+    return ActionBrain(spec, RewardLedger(copies))
+
+
+def action_brain(copies: int = 3) -> tuple[ActionBrain, CountingLearner, np.ndarray]:
     rows = np.arange(copies * 2, dtype=np.float32).reshape(copies, 2)
     observer = ArrayObserver(rows)
-    brain = Brain("nav", settings(), BrainKind.ACTION, ActionSpace(True, 4), 2, np.zeros(copies))
+    brain = _brain(2, copies)
     for copy in range(copies):
         brain.add_slot(copy, observer)
     learner = CountingLearner(brain.space)
@@ -87,7 +93,7 @@ def test_asking_again_after_a_halt_in_the_same_step_keeps_one_row() -> None:
 
 
 def test_a_world_obs_size_mismatch_is_refused() -> None:
-    brain = Brain("nav", settings(), BrainKind.ACTION, ActionSpace(True, 4), 3, np.zeros(1))
+    brain = _brain(3, 1)
     message = "brain 'nav' expects 3 observations from the world, a node of copy 0 gives 2"
     with pytest.raises(ValueError, match=f"^{message}$"):
         brain.add_slot(0, ArrayObserver(np.zeros((1, 2), dtype=np.float32)))

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import torch
 
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.checkpoint import load_checkpoint, save_checkpoint
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.driver import make_vector_env, train
 from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
-from mdrlbt.rl.learners import make_learner
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 CARTPOLE = ActionSpace(discrete=True, size=2)

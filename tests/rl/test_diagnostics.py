@@ -9,9 +9,9 @@ import pytest
 import torch
 
 from mdrlbt.rl import presets
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.driver import action_space_of, make_vector_env, train
-from mdrlbt.rl.learners import make_learner
 from mdrlbt.rl.ppo import PPO, explained_variance
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 

@@ -12,9 +12,9 @@ import torch
 from typer.testing import CliRunner
 
 from mdrlbt import cli
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.buffers import horizon_cuts
 from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.learners import make_learner
 from mdrlbt.rl.ppo import PPO
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from mdrlbt.rl import presets
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.driver import action_space_of, evaluate, make_vector_env, train
 from mdrlbt.rl.gridworld import SparseGridWorld
-from mdrlbt.rl.learners import make_learner
 
 
 def _train_and_evaluate(settings, env_id: str, num_envs: int, steps: int) -> float:

@@ -5,7 +5,7 @@ import pytest
 import torch
 
 from mdrlbt.rl import presets
-from mdrlbt.rl.learners import make_learner
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.sampling import squashed_gaussian_sample
 from mdrlbt.rl.transitions import ActionSpace
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from mdrlbt.rl import presets
+from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.driver import evaluate, make_vector_env
-from mdrlbt.rl.learners import make_learner
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 GAMMA = 0.99

@@ -11,15 +11,20 @@ the order these give equation (12)'s reward of the whole order.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from mdrlbt.learning.brain import Brain
+from mdrlbt.rl.transitions import Decision
+
+Act = Callable[[np.ndarray, np.ndarray, np.ndarray], Decision]
+"""A brain's batched decision: (slots, observations, masks) -> actions and log-probs."""
 
 
-class Plans:
+class ChildOrders:
+    """The chosen order of every option slot in ``mode="order"``: per position its
+    observation, mask, choice and log-probability; ``cursor`` is the position running."""
+
     def __init__(self, slots: int, obs_size: int, actions: int) -> None:
         self.obs = np.zeros((slots, actions, obs_size), dtype=np.float32)
         self.actions = np.zeros((slots, actions), dtype=np.int64)
@@ -28,20 +33,18 @@ class Plans:
         self.length = np.zeros(slots, dtype=np.int64)
         self.cursor = np.zeros(slots, dtype=np.int64)
 
-    def decide(
-        self, brain: Brain, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray
-    ) -> np.ndarray:
-        """Choose the whole order of every slot (one batched ``act`` per position); opens the
-        first choice's transition and returns the first child of each slot."""
-        assert brain.learner is not None
-        world = brain.world_obs_size
+    def choose(
+        self, act: Act, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray, world_size: int
+    ) -> None:
+        """Choose the whole order of every slot (one batched ``act`` per position); the
+        observations' first ``world_size`` values are the world's, the rest the mask."""
         rows = obs.copy()
         mask = masks.copy()
         lengths = mask.sum(axis=1)
         for position in range(int(lengths.max(initial=0))):
             live = np.flatnonzero(lengths > position)
-            rows[live, world:] = mask[live]
-            decision = brain.act(slots[live], rows[live], mask[live])
+            rows[live, world_size:] = mask[live]
+            decision = act(slots[live], rows[live], mask[live])
             owners = slots[live]
             self.obs[owners, position] = rows[live]
             self.masks[owners, position] = mask[live]
@@ -50,32 +53,15 @@ class Plans:
             mask[live, decision.actions] = False
         self.length[slots] = lengths
         self.cursor[slots] = 0
-        brain.open(
-            slots,
-            self.obs[slots, 0],
-            self.actions[slots, 0],
-            self.log_probs[slots, 0],
-            self.masks[slots, 0],
-        )
-        return self.actions[slots, 0]
 
-    def advance(self, brain: Brain, slot: int) -> int:
-        """The current child finished: close its transition and open the next choice of the
-        order; returns the next child, or -1 when the order is exhausted."""
+    def next_position(self, slot: int) -> int:
+        """The current child finished: the next position of the order, or -1 when the
+        order is exhausted."""
         position = int(self.cursor[slot]) + 1
         if position >= self.length[slot]:
             return -1
-        one = np.array([slot], dtype=np.int64)
-        brain.close(one, self.obs[one, position], self.masks[one, position], False, False)
-        brain.open(
-            one,
-            self.obs[one, position],
-            self.actions[one, position],
-            self.log_probs[one, position],
-            self.masks[one, position],
-        )
         self.cursor[slot] = position
-        return int(self.actions[slot, position])
+        return position
 
     def clear(self, slot: int) -> None:
         self.length[slot] = 0

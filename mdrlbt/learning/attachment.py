@@ -1,8 +1,10 @@
-"""What learning nodes of one tree instance are attached to: brains, goals, a copy's ledger.
+"""How learning nodes attach to their brains and to the world: brains, goals, the ledger.
 
-The trainer builds one ``LearningRuntime`` for all copies and gives each copy's tree a
-context carrying a ``CopyLearning`` (as ``context.learning``). Learning nodes look their brain
-and goal up once, when ``attach`` binds the tree, never while ticking.
+The run path builds one ``LearningRuntime`` for all copies (the brains by name, the reward
+ledger, and the world-side hooks: goals, observers, the scenario's reward defaults) and
+gives each copy's tree a context carrying a ``CopyLearning`` (as ``context.learning``).
+Learning nodes look their brain and goal up once, when ``attach_tree`` binds the tree, never
+while ticking; ``attach_brains`` then builds each brain's learner for the slots it got.
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from mdrlbt.bt.ports import Constant
-from mdrlbt.learning.brain import Brain, BrainKind, BrainSpec, LearnerFactory
+from mdrlbt.learning.brains import Brain, BrainSpec, LearnerFactory, make_brain
 from mdrlbt.learning.observers import Observer
+from mdrlbt.learning.rewards import RewardLedger
 
 if TYPE_CHECKING:
     from mdrlbt.bt.node import TreeNode
@@ -52,7 +55,7 @@ class LearningRuntime:
     brains: dict[str, Brain]
     time: np.ndarray
     """Simulated seconds of each copy's episode (the world keeps it up to date)."""
-    ledger: np.ndarray
+    ledger: RewardLedger
     """Reward earned by the learning action nodes of each copy since its episode began."""
     goal: GoalFactory
     observer: ObserverFactory
@@ -69,13 +72,8 @@ class LearningRuntime:
         reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS,
     ) -> LearningRuntime:
         """One brain per spec, sharing one ledger over ``n_envs`` copies."""
-        ledger = np.zeros(n_envs, dtype=np.float64)
-        brains = {
-            spec.name: Brain(
-                spec.name, spec.settings, spec.kind, spec.space, spec.world_obs_size, ledger
-            )
-            for spec in specs
-        }
+        ledger = RewardLedger(n_envs)
+        brains = {spec.name: make_brain(spec, ledger) for spec in specs}
         return cls(brains, times, ledger, goal, observer, reward_defaults)
 
     def copy(self, index: int) -> CopyLearning:
@@ -160,8 +158,7 @@ def attach_brains(
     for tree in trees:
         attach_tree(tree)
     for brain in runtime.brains.values():
-        sink = action_out if brain.kind is BrainKind.ACTION else None
-        brain.finalize(learners(brain), sink)
+        brain.finalize(learners(brain), action_out)
 
 
 def subtree_learns(node: TreeNode) -> bool:

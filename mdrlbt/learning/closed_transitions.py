@@ -1,26 +1,23 @@
 """Closed transitions of a brain waiting to be handed to its learner as one batch.
 
-Transitions are staged column-wise in preallocated arrays and given to the learner as one
-``Transitions`` batch per answer round, where each slot appears at most once (the learner's
-GAE follows each slot's transitions in batch order).
+When a brain closes open transitions (``open_transitions``) it stages them here, copied
+column-wise into preallocated arrays; they go to the learner as one ``Transitions`` batch
+per answer round, where each slot appears at most once (the learner's GAE follows each
+slot's transitions in batch order).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
+from mdrlbt.learning.open_transitions import OpenTransitions
 from mdrlbt.rl.buffers import TransitionStore
 from mdrlbt.rl.transitions import ActionSpace, Transitions
-
-if TYPE_CHECKING:
-    from mdrlbt.learning.brain import Brain
 
 
 class Staging(TransitionStore):
     """A batch being staged: :class:`TransitionStore`'s columns, filled from a brain's
-    pending transitions (``add``) and handed over as views (``take``)."""
+    open transitions as it closes them (``add``) and handed over as views (``take``)."""
 
     def __init__(self, capacity: int, obs_size: int, space: ActionSpace) -> None:
         super().__init__(capacity, obs_size, space)
@@ -37,28 +34,29 @@ class Staging(TransitionStore):
 
     def add(
         self,
-        brain: Brain,
+        closing: OpenTransitions,
         slots: np.ndarray,
         next_obs: np.ndarray,
         next_masks: np.ndarray | None,
         terminated: bool,
         truncated: bool,
     ) -> None:
+        """Stage the transitions of ``slots`` that ``closing`` holds, ending in ``next_obs``."""
         start, end = self.count, self.count + slots.shape[0]
         rows = slice(start, end)
         self.slots[rows] = slots
-        self.obs[rows] = brain.pending_obs[slots]
+        self.obs[rows] = closing.obs[slots]
         self.next_obs[rows] = next_obs
-        self.actions[rows] = brain.pending_action[slots]
-        self.rewards[rows] = brain.pending_reward[slots]
+        self.actions[rows] = closing.actions[slots]
+        self.rewards[rows] = closing.rewards[slots]
         # A child that finishes at once spans zero steps; the learner counts at least one.
-        np.maximum(brain.pending_steps[slots], 1, out=self.steps[rows], casting="unsafe")
+        np.maximum(closing.steps[slots], 1, out=self.steps[rows], casting="unsafe")
         self.terminated[rows] = terminated
         self.truncated[rows] = truncated
-        self.log_probs[rows] = brain.pending_log_prob[slots]
+        self.log_probs[rows] = closing.log_probs[slots]
         if next_masks is not None:
             self._with_masks = True
-            self.masks[rows] = brain.pending_mask[slots]
+            self.masks[rows] = closing.masks[slots]
             self.next_masks[rows] = next_masks
         self._staged[slots] = True
         self.count = end
