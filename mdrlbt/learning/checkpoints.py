@@ -1,12 +1,13 @@
-"""Checkpoints of brains: weights, optimizers, normalizers, counters, random state, buffers.
+"""Checkpoints of a run: every brain's learner state, torch's random state and the trainer's.
 
-A checkpoint file holds every brain of a run plus the trainer's state (JSON text), written to
-a temporary file and renamed over the target (atomic on POSIX), and read back with
-``torch.load(weights_only=True)``: only tensors and plain containers, nothing that runs code.
-Everything a learner needs to continue exactly is saved: its ``modules()`` (networks and
-optimizers), SAC's temperature, the observation normalizer, step and update counters, the
-torch generator, and its buffer (a rollout buffer always; a replay buffer when
-``save_replay_buffer`` is set, as in ML-Agents).
+The one checkpoint format of the project. A checkpoint file holds every brain of a run (its
+learner's state, ``rl.learner_state``, and the algorithm it learns with) plus the trainer's
+state (JSON text), written to a temporary file and renamed over the target (atomic on
+POSIX), and read back with ``torch.load(weights_only=True)``: only tensors and plain
+containers, nothing that runs code. Resuming restores everything (``restore_brains`` with
+buffers and torch's random state), so a resumed run continues exactly; evaluation restores
+the weights, normalizers and counters; ``init_from`` only the weights and normalizers
+(``load_weights``).
 """
 
 from __future__ import annotations
@@ -17,117 +18,13 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import torch
 
 from mdrlbt.learning.brains import Brain
 from mdrlbt.rl.errors import CheckpointError
+from mdrlbt.rl.learner_state import learner_state, load_learner_state
 
 FORMAT = "mdrlbt-checkpoint/1"
-COUNTERS = ("steps", "updates", "steps_since_update")
-BUFFER_COLUMNS = (
-    "stamp",
-    "following",
-    "obs",
-    "next_obs",
-    "actions",
-    "rewards",
-    "steps",
-    "terminated",
-    "truncated",
-    "slots",
-    "log_probs",
-    "masks",
-    "next_masks",
-)
-
-
-def learner_state(learner: Any, with_buffer: bool) -> dict[str, Any]:
-    state: dict[str, Any] = {
-        "modules": {name: part.state_dict() for name, part in learner.modules().items()},
-        "normalizer": learner.normalizer.state_dict(),
-        "counters": {
-            name: float(getattr(learner, name)) for name in COUNTERS if hasattr(learner, name)
-        },
-        "generator": learner.generator.get_state(),
-    }
-    if hasattr(learner, "log_alpha"):
-        state["log_alpha"] = learner.log_alpha.detach().clone()
-    if with_buffer:
-        state["buffer"] = _buffer_state(learner.buffer)
-    return state
-
-
-def _buffer_state(buffer: Any) -> dict[str, Any]:
-    size = int(buffer.size)
-    columns = {
-        name: torch.from_numpy(np.array(getattr(buffer, name)[:size]))
-        for name in BUFFER_COLUMNS
-        if getattr(buffer, name, None) is not None
-    }
-    extra = {"size": size, "cursor": int(getattr(buffer, "cursor", 0))}
-    if hasattr(buffer, "row_bounds"):
-        extra["row_bounds"] = [int(b) for b in buffer.row_bounds]
-    return {"columns": columns, **extra}
-
-
-def load_learner_state(learner: Any, state: dict[str, Any], path: Path, brain: str) -> None:
-    """Restore ``state`` into ``learner``; a mismatch raises ``CheckpointError``."""
-    modules = learner.modules()
-    saved = state.get("modules", {})
-    missing = sorted(set(modules) - set(saved))
-    if missing:
-        raise CheckpointError(path, f"brain {brain!r} lacks {', '.join(missing)}")
-    for name, part in modules.items():
-        if isinstance(part, torch.nn.Module):
-            _check_shapes(part, saved[name], path, f"{brain}.{name}")
-    try:
-        for name, part in modules.items():
-            part.load_state_dict(saved[name])
-        learner.normalizer.load_state_dict(state["normalizer"])
-        if "log_alpha" in state and hasattr(learner, "log_alpha"):
-            with torch.no_grad():
-                learner.log_alpha.copy_(state["log_alpha"])
-    except (RuntimeError, ValueError, KeyError) as error:
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        raise CheckpointError(
-            path, f"brain {brain!r} does not fit this tree's brain ({first_line})"
-        ) from None
-    for name, value in state.get("counters", {}).items():
-        current = getattr(learner, name)
-        setattr(learner, name, type(current)(value))
-    if "generator" in state:
-        learner.generator.set_state(state["generator"])
-    if "buffer" in state:
-        _load_buffer(learner.buffer, state["buffer"])
-
-
-def _check_shapes(module: torch.nn.Module, saved: Any, path: Path, label: str) -> None:
-    """Name the first tensor whose shape differs (a brain trained with other sizes)."""
-    if not isinstance(saved, dict):
-        raise CheckpointError(path, f"{label} is not a set of weights")
-    for key, here in module.state_dict().items():
-        there = saved.get(key)
-        if not isinstance(there, torch.Tensor):
-            raise CheckpointError(path, f"{label} has no {key}")
-        if tuple(there.shape) != tuple(here.shape):
-            raise CheckpointError(
-                path,
-                f"{label}.{key} has shape {tuple(there.shape)} there but "
-                f"{tuple(here.shape)} in this tree (observations, actions or "
-                "network_settings differ)",
-            )
-
-
-def _load_buffer(buffer: Any, state: dict[str, Any]) -> None:
-    size = int(state["size"])
-    for name, values in state["columns"].items():
-        getattr(buffer, name)[:size] = values.numpy()
-    buffer.size = size
-    if hasattr(buffer, "cursor"):
-        buffer.cursor = int(state["cursor"])
-    if "row_bounds" in state:
-        buffer.row_bounds = list(state["row_bounds"])
 
 
 def save_checkpoint(path: Path, brains: dict[str, Brain], trainer: dict[str, Any]) -> None:
@@ -183,6 +80,17 @@ def trainer_state(payload: dict[str, Any]) -> dict[str, Any]:
     return json.loads(payload["trainer"])
 
 
+def _check_algorithm(brain: Brain, state: dict[str, Any], path: Path, source: str) -> None:
+    """A brain loads only the state of a brain that learns with its algorithm."""
+    trained_with = state.get("algorithm")
+    if isinstance(trained_with, str) and trained_with != brain.settings.algorithm:
+        raise CheckpointError(
+            path,
+            f"brain {source!r} there learns with {trained_with}, brain {brain.name!r} here "
+            f"with {brain.settings.algorithm} (start it from a brain of the same algorithm)",
+        )
+
+
 def restore_brains(
     payload: dict[str, Any], brains: dict[str, Brain], path: Path, with_buffers: bool
 ) -> None:
@@ -193,6 +101,7 @@ def restore_brains(
         if name not in saved:
             valid = ", ".join(sorted(saved)) or "none"
             raise CheckpointError(path, f"has no brain {name!r} (it has: {valid})")
+        _check_algorithm(brain, saved[name], path, name)
         state = (
             saved[name] if with_buffers else {k: v for k, v in saved[name].items() if k != "buffer"}
         )
@@ -205,13 +114,7 @@ def load_weights(brain: Brain, state: dict[str, Any], path: Path, source: str) -
     """``init_from``: start ``brain`` from the weights and normalizer of the saved brain
     ``source`` (its ``state`` in the checkpoint at ``path``); counters, optimizer steps and
     buffers start fresh."""
-    trained_with = state.get("algorithm")
-    if isinstance(trained_with, str) and trained_with != brain.settings.algorithm:
-        raise CheckpointError(
-            path,
-            f"brain {source!r} there learns with {trained_with}, brain {brain.name!r} here "
-            f"with {brain.settings.algorithm} (start it from a brain of the same algorithm)",
-        )
+    _check_algorithm(brain, state, path, source)
     weights_only = {"modules": state["modules"], "normalizer": state["normalizer"]}
     if "log_alpha" in state:
         weights_only["log_alpha"] = state["log_alpha"]

@@ -15,7 +15,8 @@ at irregular times::
     #   the reward is what the driver accumulated over those k steps)
     if learner.ready():
         stats = learner.update()   # raises TrainingDiverged on a NaN/inf loss
-    save_checkpoint(learner, path); load_checkpoint(learner, path)   # CheckpointError
+    state = learner_state(learner, with_buffer=True)   # tensors and plain containers
+    load_learner_state(learner, state, path, "brain")   # CheckpointError if it does not fit
 
 Several nodes share a brain by using one learner with distinct slot ids. ``terminated`` means
 the option/episode really ended (no bootstrap); ``truncated`` means it was cut (time limit):
@@ -34,9 +35,10 @@ policy/value pair run as one batched matmul per layer, optimizers are fused Adam
 learner pins torch to one thread (``threads.LEARNER_THREADS``): results then do not depend on
 the thread settings, and one thread is as fast below batches of ~64 (NOTES-mujoco-torch.md).
 
-Modules: ``ppo``, ``sac``, ``sac_discrete`` (algorithms); ``off_policy`` (what both SACs share);
+Modules: ``algorithms`` (``make_learner``: the algorithm a brain's settings ask for);
+``ppo``, ``sac``, ``sac_discrete`` (the algorithms); ``off_policy`` (what both SACs share);
 ``reward_signals`` (ICM, RND); ``networks``, ``buffers``, ``normalizers``, ``sampling``,
-``schedules``, ``checkpoint`` (shared parts); ``transitions`` (the data passed in and out);
+``schedules``, ``learner_state`` (shared parts); ``transitions`` (the data passed in and out);
 ``driver`` (gymnasium vector envs); ``gridworld`` (a sparse-reward task); ``config`` (settings,
 imports no torch). Importing this package imports nothing heavy; import the modules.
 """

@@ -1,14 +1,18 @@
-"""Checkpoints restore identical behaviour; bad files give a CheckpointError saying why."""
+"""Checkpoints (the run's format, ``learning.checkpoints``) restore identical behaviour of a
+brain's learner; bad files give a CheckpointError saying why."""
 
 import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 import torch
 
+from mdrlbt.learning.brains import ActionBrain, BrainKind, BrainSpec
+from mdrlbt.learning.checkpoints import read_checkpoint, restore_brains, save_checkpoint
+from mdrlbt.learning.rewards import RewardLedger
 from mdrlbt.rl.algorithms import make_learner
-from mdrlbt.rl.checkpoint import load_checkpoint, save_checkpoint
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.driver import make_vector_env, train
 from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
@@ -33,6 +37,24 @@ SAC_SETTINGS = BrainSettings.model_validate(
 PROBE = np.random.default_rng(0).normal(size=(32, 4)).astype(np.float32)
 
 
+def _brains(learner: Any) -> dict[str, ActionBrain]:
+    """The learner as the one brain of a run, as checkpoints hold brains."""
+    spec = BrainSpec("nav", learner.settings, BrainKind.ACTION, CARTPOLE, 4)
+    brain = ActionBrain(spec, RewardLedger(1))
+    brain.finalize(lambda obs_size, space, max_batch: learner, None)
+    return {"nav": brain}
+
+
+def save_checkpoint_of(learner: Any, path: Path) -> Path:
+    save_checkpoint(path, _brains(learner), {"steps": learner.steps})
+    return path
+
+
+def load_checkpoint_into(learner: Any, path: Path) -> None:
+    """Restore as resuming does: buffers and torch's random state too."""
+    restore_brains(read_checkpoint(path), _brains(learner), path, with_buffers=True)
+
+
 def _trained(settings: BrainSettings, seed: int, steps: int):
     learner = make_learner(settings, 4, CARTPOLE)
     train(learner, make_vector_env("CartPole-v1", 4), steps, seed)
@@ -51,9 +73,9 @@ def _optimizer_tensors(learner) -> list[torch.Tensor]:
 @pytest.mark.parametrize("settings", [SETTINGS, SAC_SETTINGS], ids=["ppo", "discrete_sac"])
 def test_round_trip_restores_outputs_and_optimizer_state(settings, tmp_path: Path) -> None:
     source = _trained(settings, seed=0, steps=128)
-    save_checkpoint(source, tmp_path / "brain.pt")
+    save_checkpoint_of(source, tmp_path / "brain.pt")
     restored = make_learner(settings, 4, CARTPOLE)
-    load_checkpoint(restored, tmp_path / "brain.pt")
+    load_checkpoint_into(restored, tmp_path / "brain.pt")
     for deterministic in (True, False):
         expected = source.act(PROBE, deterministic=deterministic)
         got = restored.act(PROBE, deterministic=deterministic)
@@ -68,9 +90,9 @@ def test_training_continues_identically_after_a_reload(tmp_path: Path) -> None:
     uninterrupted = _trained(SETTINGS, seed=3, steps=128)
     train(uninterrupted, make_vector_env("CartPole-v1", 4), 128, seed=4)
     first_half = _trained(SETTINGS, seed=3, steps=128)
-    save_checkpoint(first_half, tmp_path / "half.pt")
+    save_checkpoint_of(first_half, tmp_path / "half.pt")
     resumed = make_learner(SETTINGS, 4, CARTPOLE)
-    load_checkpoint(resumed, tmp_path / "half.pt")
+    load_checkpoint_into(resumed, tmp_path / "half.pt")
     train(resumed, make_vector_env("CartPole-v1", 4), 128, seed=4)
     for got, expected in zip(
         resumed.network.parameters(), uninterrupted.network.parameters(), strict=True
@@ -80,14 +102,14 @@ def test_training_continues_identically_after_a_reload(tmp_path: Path) -> None:
 
 def test_corrupt_file_is_a_checkpoint_error(tmp_path: Path) -> None:
     path = tmp_path / "brain.pt"
-    save_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+    save_checkpoint_of(make_learner(SETTINGS, 4, CARTPOLE), path)
     path.write_bytes(path.read_bytes()[:200])
     message = (
-        f"checkpoint {path}: cannot be read (the file is truncated or corrupt); "
-        "write it again with save"
+        f"checkpoint {path}: is damaged or not an mdrlbt checkpoint (choose an earlier one "
+        "with --checkpoint STEP)"
     )
     with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
-        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+        load_checkpoint_into(make_learner(SETTINGS, 4, CARTPOLE), path)
 
 
 @pytest.mark.parametrize(
@@ -95,8 +117,8 @@ def test_corrupt_file_is_a_checkpoint_error(tmp_path: Path) -> None:
     [
         (
             BrainSettings(algorithm="ppo", network_settings={"hidden_units": 16}),
-            "holds parts ['curiosity', 'curiosity_optimizer', 'network', 'optimizer', 'rnd', "
-            "'rnd_optimizer'], this brain has parts ['network', 'optimizer']",
+            "nav.network.layers.4.weight has shape (2, 16, 3) there but (2, 16, 2) in this "
+            "tree (observations, actions or network_settings differ)",
         ),
         (
             SETTINGS.model_copy(
@@ -106,32 +128,36 @@ def test_corrupt_file_is_a_checkpoint_error(tmp_path: Path) -> None:
                     )
                 }
             ),
-            "network.layers.0.weight has shape (2, 4, 16), this brain expects (2, 4, 32) "
-            "(check network_settings and the observation/action sizes)",
+            "nav.network.layers.0.weight has shape (2, 4, 16) there but (2, 4, 32) in this "
+            "tree (observations, actions or network_settings differ)",
         ),
-        (SAC_SETTINGS, "was written by PPO, cannot load it into DiscreteSAC"),
+        (
+            SAC_SETTINGS,
+            "brain 'nav' there learns with ppo, brain 'nav' here with sac (start it from a "
+            "brain of the same algorithm)",
+        ),
     ],
 )
 def test_mismatched_checkpoint_is_a_checkpoint_error(other, problem, tmp_path: Path) -> None:
     path = tmp_path / "brain.pt"
-    save_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), path)
+    save_checkpoint_of(make_learner(SETTINGS, 4, CARTPOLE), path)
     with pytest.raises(CheckpointError, match=f"^{re.escape(f'checkpoint {path}: {problem}')}$"):
-        load_checkpoint(make_learner(other, 4, CARTPOLE), path)
+        load_checkpoint_into(make_learner(other, 4, CARTPOLE), path)
 
 
 def test_missing_and_foreign_files(tmp_path: Path) -> None:
     missing = tmp_path / "nothing.pt"
     with pytest.raises(
-        CheckpointError, match=f"^{re.escape(f'checkpoint {missing}: file not found')}$"
+        CheckpointError, match=f"^{re.escape(f'checkpoint {missing}: no such file')}$"
     ):
-        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), missing)
+        load_checkpoint_into(make_learner(SETTINGS, 4, CARTPOLE), missing)
     foreign = tmp_path / "foreign.pt"
     torch.save({"weights": torch.zeros(2)}, foreign)
     message = (
-        f"checkpoint {foreign}: is not an mdrlbt checkpoint (no format 'mdrlbt-rl-checkpoint')"
+        f"checkpoint {foreign}: is not an mdrlbt checkpoint (expected format mdrlbt-checkpoint/1)"
     )
     with pytest.raises(CheckpointError, match=f"^{re.escape(message)}$"):
-        load_checkpoint(make_learner(SETTINGS, 4, CARTPOLE), foreign)
+        load_checkpoint_into(make_learner(SETTINGS, 4, CARTPOLE), foreign)
 
 
 def _nan_batch(size: int) -> Transitions:
@@ -152,7 +178,7 @@ def _nan_batch(size: int) -> Transitions:
 
 def test_nan_loss_stops_training_and_keeps_the_previous_checkpoint(tmp_path: Path) -> None:
     learner = _trained(SETTINGS, seed=0, steps=128)
-    path = save_checkpoint(learner, tmp_path / "brain.pt")
+    path = save_checkpoint_of(learner, tmp_path / "brain.pt")
     saved = path.read_bytes()
     before = [p.detach().clone() for p in learner.network.parameters()]
     learner.record(_nan_batch(64))
@@ -170,7 +196,7 @@ def test_nan_loss_stops_training_and_keeps_the_previous_checkpoint(tmp_path: Pat
 def test_nan_loss_stops_discrete_sac_before_its_optimizer_steps(tmp_path: Path) -> None:
     learner = make_learner(SAC_SETTINGS, 4, CARTPOLE)
     learner.record(_nan_batch(16))
-    path = save_checkpoint(learner, tmp_path / "sac.pt")
+    path = save_checkpoint_of(learner, tmp_path / "sac.pt")
     saved = path.read_bytes()
     before = [p.detach().clone() for p in learner.critic.parameters()]
     message = (
