@@ -1,9 +1,14 @@
 """Train and evaluate a learner on a gymnasium ``VectorEnv`` (tests and benchmarks use this).
 
 The driver is the simplest source of transitions: every copy acts at every step (slot = copy
-index, ``steps`` = 1). Behavior trees drive the same ``act``/``record``/``update`` calls at
-irregular times instead. Environments must use ``AutoresetMode.SAME_STEP`` so that the true
-last observation of an episode (``info["final_obs"]``) is available for bootstrapping.
+index, ``steps`` = 1). It is a job of its own beside the run path's ``EpisodeLoop``
+(``mdrlbt.run.episodes``), which steps behavior trees: here there is no tree, no decision
+request and no SMDP transition, the environment resets its own copies, and the learner is
+fed every copy's step; it exists so that the learners can be checked and measured on
+standard tasks (CartPole, the sparse gridworld) apart from any tree. One loop (``_play``)
+serves both calls: ``train`` records every transition and updates the learner, ``evaluate``
+only acts. Environments must use ``AutoresetMode.SAME_STEP`` so that the true last
+observation of an episode (``info["final_obs"]``) is available for bootstrapping.
 """
 
 from __future__ import annotations
@@ -90,22 +95,63 @@ def train(
 ) -> TrainingLog:
     """Run ``total_steps`` env steps (summed over copies); update whenever the learner is ready."""
     log = TrainingLog()
+    _play(learner, envs, seed, deterministic=False, total_steps=total_steps, log=log,
+          on_update=on_update)  # fmt: skip
+    return log
+
+
+def evaluate(
+    learner: Learner,
+    make_env: Callable[[int], gym.vector.VectorEnv],
+    episodes: int,
+    seed: int,
+    deterministic: bool = True,
+) -> np.ndarray:
+    """Return of the first episode of each of ``episodes`` copies (``make_env(num_envs)``)."""
+    envs = make_env(episodes)
+    returns = _play(learner, envs, seed, deterministic)
+    envs.close()
+    return returns
+
+
+def _play(
+    learner: Learner,
+    envs: gym.vector.VectorEnv,
+    seed: int,
+    deterministic: bool,
+    total_steps: int | None = None,
+    log: TrainingLog | None = None,
+    on_update: Callable[[int, dict[str, float]], None] | None = None,
+) -> np.ndarray:
+    """Step every copy with the learner's actions. Learning (``log`` given): for
+    ``total_steps`` env steps, recording every transition, logging each episode's return and
+    updating whenever the learner is ready. Else until every copy's first episode ended;
+    returns those episodes' returns."""
     num_envs = envs.num_envs
+    learning = log is not None
     slots = np.arange(num_envs)
     ones = np.ones(num_envs, dtype=np.float32)
     returns = np.zeros(num_envs)
+    running = np.ones(num_envs, dtype=bool)
     obs, info = envs.reset(seed=seed)
     obs = obs.astype(np.float32, copy=False)
     mask = info.get(ACTION_MASK_KEY)
     done_steps = 0
-    while done_steps < total_steps:
-        decision = learner.act(obs, mask)
+    while done_steps < total_steps if total_steps is not None else running.any():
+        decision = learner.act(obs, mask, deterministic)
         next_obs, rewards, terminated, truncated, info = envs.step(
             learner.space.to_env(decision.actions)
         )
         next_obs = next_obs.astype(np.float32, copy=False)
         done = terminated | truncated
         next_mask = info.get(ACTION_MASK_KEY)
+        done_steps += num_envs
+        if not learning:
+            returns += rewards * running
+            running &= ~done
+            obs, mask = next_obs, next_mask
+            continue
+        assert log is not None
         learner.record(
             Transitions(
                 slots=slots,
@@ -121,7 +167,6 @@ def train(
                 next_masks=next_mask,
             )
         )
-        done_steps += num_envs
         returns += rewards
         for index in np.flatnonzero(done):
             log.episode_returns.append(float(returns[index]))
@@ -133,29 +178,4 @@ def train(
             if on_update is not None:
                 on_update(done_steps, stats)
         obs, mask = next_obs, next_mask
-    return log
-
-
-def evaluate(
-    learner: Learner,
-    make_env: Callable[[int], gym.vector.VectorEnv],
-    episodes: int,
-    seed: int,
-    deterministic: bool = True,
-) -> np.ndarray:
-    """Return of the first episode of each of ``episodes`` copies (``make_env(num_envs)``)."""
-    envs = make_env(episodes)
-    obs, info = envs.reset(seed=seed)
-    returns = np.zeros(episodes)
-    running = np.ones(episodes, dtype=bool)
-    mask = info.get(ACTION_MASK_KEY)
-    while running.any():
-        decision = learner.act(obs.astype(np.float32, copy=False), mask, deterministic)
-        obs, rewards, terminated, truncated, info = envs.step(
-            learner.space.to_env(decision.actions)
-        )
-        mask = info.get(ACTION_MASK_KEY)
-        returns += rewards * running
-        running &= ~(terminated | truncated)
-    envs.close()
     return returns
