@@ -34,10 +34,9 @@ from mdrlbt.learning.attachment import (
     RewardDefaults,
     constant_ports,
 )
-from mdrlbt.learning.brains import ActionBrain
-from mdrlbt.learning.decision_requests import RequestQueue
+from mdrlbt.learning.brains import ActionBrain, RequestQueue
 from mdrlbt.learning.node_types import REWARD_PORTS
-from mdrlbt.learning.rewards import StepRewards
+from mdrlbt.learning.transitions import StepRewards
 from mdrlbt.rl.config import NodeRewards
 
 

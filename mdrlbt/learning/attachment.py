@@ -16,9 +16,11 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from mdrlbt.bt.ports import Constant
-from mdrlbt.learning.brains import Brain, BrainSpec, LearnerFactory, make_brain
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory
+from mdrlbt.learning.brains import ActionBrain, Brain
 from mdrlbt.learning.observers import Observer
-from mdrlbt.learning.rewards import RewardLedger
+from mdrlbt.learning.option_brain import OptionBrain
+from mdrlbt.learning.transitions import RewardLedger
 
 if TYPE_CHECKING:
     from mdrlbt.bt.node import TreeNode
@@ -143,6 +145,12 @@ def attach_tree(tree: Tree) -> int:
         node.attach(learning)
         count += 1
     return count
+
+
+def make_brain(spec: BrainSpec, ledger: RewardLedger) -> Brain:
+    """The brain a spec describes: an ``ActionBrain`` or an ``OptionBrain``."""
+    kind = ActionBrain if spec.kind is BrainKind.ACTION else OptionBrain
+    return kind(spec, ledger)
 
 
 def attach_brains(

@@ -1,84 +1,115 @@
 """Brains: one learner (network, buffer, optimizer) shared by every node and copy naming it.
 
 Every learning node instance in every copy of the scenario owns a *slot* of its brain. A slot
-has at most one open transition (``open_transitions``). During a control step nodes only
-*register* requests (``requests``, a ``RequestQueue``); ``answer`` then serves all of them
-with one gather of observation rows, one batched ``act`` and one scatter of the actions,
-and closes the slots' previous transitions with the new observations as their next states
-(SMDP transitions: ``steps`` is the number of control steps the decision lasted, the learner
-discounts by ``gamma**steps``). Closed transitions are staged (``closed_transitions``) and
-handed to the learner in one batch per answer.
+has at most one open transition (``transitions.OpenTransitions``). During a control step
+nodes only *register* requests (``RequestQueue``: each slot at most once per step; a node
+halted after asking cancels its request, and asked again in the same step it reuses its
+row); ``answer`` then serves all of them with one gather of observation rows, one batched
+``act`` and one scatter of the actions, and closes the slots' previous transitions with the
+new observations as their next states (SMDP transitions: ``steps`` is the number of control
+steps the decision lasted, the learner discounts by ``gamma**steps``). Closed transitions are
+staged (``StagedTransitions``) and handed to the learner in one batch per answer.
 
-- ``ActionBrain`` drives learning action nodes: its actions become the controls of the
-  copies (``action_out``); a decision may be held ``action_repeat`` control steps. The
-  per-step rewards of its nodes (costs, wall and rule penalties, task and item rewards) are
-  added to every open slot after each physics step in one numpy pass
-  (``after_world_step``), terminal bonuses come with ``end``; everything its nodes earn is
-  credited to their copy's ``RewardLedger`` too, from which an option node reads the learned
-  reward of a child (equation 11).
-- ``OptionBrain`` drives learning composite nodes: its actions choose children, its
-  observation ends with the mask of the children left, and it may choose a whole order at
-  once (``child_orders``).
+``Brain`` is what every brain shares; ``ActionBrain`` drives learning action nodes: its
+actions become the controls of the copies (``action_out``), and a decision may be held
+``action_repeat`` control steps. Its nodes' per-step rewards (costs, wall and rule
+penalties, task and item rewards) are added to every open slot after each physics step in
+one numpy pass (``after_world_step``), terminal bonuses come with ``end``; everything its
+nodes earn is credited to their copy's ``RewardLedger`` too, from which an option node reads
+the learned reward of a child (equation 11). The brain of learning composite nodes is
+``option_brain.OptionBrain``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
-from enum import StrEnum
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from mdrlbt.learning.child_orders import ChildOrders
-from mdrlbt.learning.closed_transitions import Staging
-from mdrlbt.learning.decision_requests import RequestQueue
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory
 from mdrlbt.learning.observers import Observer
-from mdrlbt.learning.open_transitions import OpenTransitions
-from mdrlbt.learning.rewards import EVENTS, NO_STEP_REWARDS, RewardLedger, StepRewards
-from mdrlbt.rl.config import BrainSettings
-from mdrlbt.rl.transitions import ActionSpace, Decision
+from mdrlbt.learning.transitions import (
+    NO_STEP_REWARDS,
+    OpenTransitions,
+    RewardLedger,
+    StagedTransitions,
+    StepRewards,
+)
+from mdrlbt.rl.transitions import Decision
 
 if TYPE_CHECKING:
     from mdrlbt.rl.driver import Learner
     from mdrlbt.rl.sampling import ActionNoise
 
-LearnerFactory = Callable[[int, ActionSpace, int], "Learner"]
-"""Builds the learner of a brain from (observation size, action space, largest batch)."""
 
+class RequestQueue:
+    """A brain's decision requests of one control step; ``tick`` counts control steps and
+    ``asked_at[slot]`` is the step a slot last asked in (nodes read it to count their
+    decisions)."""
 
-class BrainKind(StrEnum):
-    """A brain's role, as a tree declares it (with ``actions:`` or without)."""
+    def __init__(self, slots: int, actions: int) -> None:
+        self.tick = 0
+        self.asked_at = np.full(slots, -1, dtype=np.int64)
+        self.count = 0
+        self._slots = np.zeros(slots, dtype=np.int64)
+        self._row = np.zeros(slots, dtype=np.int64)
+        self._masks = np.ones((slots, actions), dtype=bool)
+        self._plan = np.zeros(slots, dtype=bool)
+        self._cancelled = np.zeros(slots, dtype=bool)
 
-    ACTION = "action"
-    """Drives learning action nodes: its actions become the controls of the copies."""
-    OPTION = "option"
-    """Drives learning composite nodes: its actions choose children; it sees which are left."""
+    def new_control_step(self) -> None:
+        self.tick += 1
 
+    def add(self, slot: int, mask: np.ndarray | None = None, plan: bool = False) -> None:
+        """Ask for a decision of ``slot`` in this control step (a repeat in the same step is
+        ignored). ``mask`` (bool, True = allowed) limits the choices; ``plan`` asks for a
+        whole order of the allowed choices."""
+        if self.asked_at[slot] == self.tick:
+            if not self._cancelled[slot]:
+                return
+            index = int(self._row[slot])  # re-asked after a halt: reuse its row
+        else:
+            index = self.count
+            self.count = index + 1
+            self._row[slot] = index
+            self._slots[index] = slot
+        self.asked_at[slot] = self.tick
+        self._cancelled[slot] = False
+        if mask is not None:
+            self._masks[index] = mask
+        self._plan[index] = plan
 
-@dataclass(frozen=True)
-class BrainSpec:
-    """A brain to build, with its sizes: ``space`` is the scenario's action space for action
-    brains, one discrete choice per child for option brains."""
+    def cancel(self, slot: int) -> None:
+        if self.asked_at[slot] == self.tick:
+            self._cancelled[slot] = True
 
-    name: str
-    settings: BrainSettings
-    kind: BrainKind
-    space: ActionSpace
-    world_obs_size: int
+    @property
+    def pending(self) -> bool:
+        return self.count > 0
 
-
-def learner_factory(settings: BrainSettings, seed: int) -> LearnerFactory:
-    """A factory that builds the brain's learner (``rl.algorithms.make_learner``) once its
-    sizes are known; the brain's own ``seed`` (if its settings give one) wins over ``seed``."""
-    seeded = settings if settings.seed is not None else settings.model_copy(update={"seed": seed})
-
-    def build(obs_size: int, space: ActionSpace, max_batch: int) -> Learner:
-        from mdrlbt.rl.algorithms import make_learner
-
-        return make_learner(seeded, obs_size, space, max_batch)
-
-    return build
+    def take(
+        self, once_per_step: bool, with_masks: bool
+    ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray] | None:
+        """Every request not cancelled, in the order asked: (slots, their masks when
+        ``with_masks``, which ask for a plan); None when there is none. Cancelled rows are
+        forgotten. With ``once_per_step`` the answered slots count as having asked in this
+        step (an action node asks once per step); else they may ask again (an option whose
+        next child ends at once)."""
+        count = self.count
+        self.count = 0
+        if count == 0:
+            return None
+        slots = self._slots[:count]
+        keep = ~self._cancelled[slots]
+        self.asked_at[slots] = -1
+        if not keep.all():
+            slots = slots[keep]
+        masks = self._masks[:count][keep] if with_masks else None
+        plan = self._plan[:count][keep]
+        if once_per_step:
+            self.asked_at[slots] = self.tick
+        return slots, masks, plan
 
 
 class Brain:
@@ -108,6 +139,7 @@ class Brain:
         self._copies: list[int] = []
         self._observers: list[Observer] = []
         self._observer_ids: list[int] = []
+        self._step_rewards: list[StepRewards] = []
 
     # -- building -------------------------------------------------------------------------
     def add_slot(self, copy: int, observer: Observer) -> int:
@@ -138,8 +170,11 @@ class Brain:
         self.slot_copy = np.asarray(self._copies, dtype=np.int64).reshape(-1)
         self.slot_observer = np.asarray(self._observer_ids, dtype=np.int64).reshape(-1)
         self.requests = RequestQueue(slots, self.space.size)
-        self.transitions = OpenTransitions(slots, self.obs_size, self.space)
-        self.staging = Staging(slots, self.obs_size, self.space)
+        self.transitions = OpenTransitions(
+            slots, self.obs_size, self.space, self.slot_copy, self._step_rewards
+        )
+        self.staging = StagedTransitions(slots, self.obs_size, self.space)
+        self._to_env = None if self.space.passes_through else self.space.to_env
         self._world_rows = np.zeros((slots, self.world_obs_size), dtype=np.float32)
         self._no_slots = np.zeros(0, dtype=np.int64)
 
@@ -305,7 +340,6 @@ class ActionBrain(Brain):
         super().__init__(spec, ledger)
         self.action_repeat = spec.settings.action_repeat
         self.action_out: np.ndarray | None = None
-        self._step_rewards: list[StepRewards] = []
 
     def add_slot(
         self, copy: int, observer: Observer, rewards: StepRewards = NO_STEP_REWARDS
@@ -317,16 +351,7 @@ class ActionBrain(Brain):
 
     def finalize(self, make_learner: LearnerFactory, action_out: np.ndarray | None) -> None:
         super().finalize(make_learner, action_out)
-        slots = max(self.slot_count, 1)
         self.action_out = action_out
-        self.per_step = np.array([r.per_step for r in self._step_rewards], dtype=np.float64)
-        self.event_reward = np.array(
-            [r.per_event() for r in self._step_rewards], dtype=np.float64
-        ).reshape(-1, len(EVENTS))
-        self._reward_scratch = np.zeros(slots, dtype=np.float64)
-        self._onset_scratch = np.zeros((slots, len(EVENTS)), dtype=np.float64)
-        used = self.event_reward.any(axis=0)
-        self._event_columns = [int(c) for c in np.flatnonzero(used[1:]) + 1]
 
     def _deciding(self, slots: np.ndarray, plan: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.action_repeat > 1:
@@ -346,8 +371,9 @@ class ActionBrain(Brain):
             return slots
         holding = slots[held]
         if self.action_out is not None:
-            self.action_out[self.slot_copy[holding]] = self.space.to_env(
-                transitions.actions[holding]
+            actions = transitions.actions[holding]
+            self.action_out[self.slot_copy[holding]] = (
+                actions if self._to_env is None else self._to_env(actions)
             )
         return slots[~held]
 
@@ -356,9 +382,10 @@ class ActionBrain(Brain):
     ) -> None:
         if slots.shape[0] == 0:
             return
-        decision = self._start(slots, obs, None)
+        actions = self._start(slots, obs, None).actions
         if self.action_out is not None:
-            self.action_out[self.slot_copy[slots]] = self.space.to_env(decision.actions)
+            to_env = self._to_env
+            self.action_out[self.slot_copy[slots]] = actions if to_env is None else to_env(actions)
 
     def _earned(self, slot: int, bonus: float) -> None:
         self.ledger.credit_one(self.slot_copy[slot], bonus)
@@ -371,104 +398,9 @@ class ActionBrain(Brain):
         return self._observe(one, None).copy(), None
 
     def after_world_step(self, onsets: np.ndarray) -> None:
-        """One control step passed: count it for every open transition, and give the nodes
-        their per-step rewards: the per-step cost and, per event of ``EVENTS`` their copy had
-        in this step (``onsets``, one row per copy), that event's reward."""
+        """One control step passed: the open transitions earn their nodes' per-step rewards
+        for the events of their copies (``onsets``, one row per copy), and so do the copies'
+        ledgers."""
         if self.slot_count == 0:
             return
-        self.transitions.pass_step()
-        reward, per_slot = self._reward_scratch, self._onset_scratch
-        np.take(onsets, self.slot_copy, axis=0, out=per_slot)
-        per_slot *= self.event_reward
-        # summed event by event, in EVENTS order, so that the float sums stay the same
-        reward[:] = per_slot[:, 0]
-        for column in self._event_columns:
-            reward += per_slot[:, column]
-        reward += self.per_step
-        self.ledger.credit(self.slot_copy, self.transitions.add_step_rewards(reward))
-
-
-class OptionBrain(Brain):
-    kind = BrainKind.OPTION
-    once_per_step = False
-    observes_masks = True
-
-    def __init__(self, spec: BrainSpec, ledger: RewardLedger) -> None:
-        super().__init__(spec, ledger)
-        self.obs_size = spec.world_obs_size + spec.space.size
-
-    def finalize(self, make_learner: LearnerFactory, action_out: np.ndarray | None) -> None:
-        super().finalize(make_learner, action_out)
-        slots = max(self.slot_count, 1)
-        self.choice = np.full(slots, -1, dtype=np.int64)
-        """The child each slot's last answer chose (-1: none waiting)."""
-        self.orders = ChildOrders(slots, self.obs_size, self.space.size)
-        self._obs_rows = np.zeros((slots, self.obs_size), dtype=np.float32)
-
-    def _decide(
-        self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray | None, plan: np.ndarray
-    ) -> None:
-        assert masks is not None
-        if plan.any():
-            plain = ~plan
-            self._choose(slots[plain], obs[plain], masks[plain])
-            self._choose_orders(slots[plan], obs[plan], masks[plan])
-        else:
-            self._choose(slots, obs, masks)
-
-    def _choose(self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray) -> None:
-        if slots.shape[0] == 0:
-            return
-        self.choice[slots] = self._start(slots, obs, masks).actions
-
-    def _choose_orders(self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray) -> None:
-        """A whole order for each slot; the first choice's transition opens."""
-        orders = self.orders
-        orders.choose(self.act, slots, obs, masks, self.world_obs_size)
-        first = orders.actions[slots, 0]
-        self.transitions.start(
-            slots,
-            orders.obs[slots, 0],
-            first,
-            orders.log_probs[slots, 0],
-            orders.masks[slots, 0],
-            self.requests.tick,
-        )
-        self.choice[slots] = first
-
-    def advance_order(self, slot: int) -> int:
-        """The running child of ``slot``'s order finished: close its transition, open the
-        next choice's; returns the next child, or -1 when the order is exhausted."""
-        orders = self.orders
-        position = orders.next_position(slot)
-        if position < 0:
-            return -1
-        one = np.array([slot], dtype=np.int64)
-        self.close(one, orders.obs[one, position], orders.masks[one, position], False, False)
-        self.transitions.start(
-            one,
-            orders.obs[one, position],
-            orders.actions[one, position],
-            orders.log_probs[one, position],
-            orders.masks[one, position],
-            self.requests.tick,
-        )
-        return int(orders.actions[slot, position])
-
-    def _last_observation(
-        self, one: np.ndarray, terminated: bool
-    ) -> tuple[np.ndarray, np.ndarray | None]:
-        transitions = self.transitions
-        if terminated:
-            return transitions.obs[one], np.ones_like(transitions.masks[one])
-        masks = transitions.masks[one]
-        return self._observe(one, masks).copy(), transitions.masks[one]
-
-    def _ended(self, slot: int) -> None:
-        self.orders.clear(slot)
-
-
-def make_brain(spec: BrainSpec, ledger: RewardLedger) -> Brain:
-    """The brain a spec describes: an ``ActionBrain`` or an ``OptionBrain``."""
-    kind = ActionBrain if spec.kind is BrainKind.ACTION else OptionBrain
-    return kind(spec, ledger)
+        self.ledger.credit(self.slot_copy, self.transitions.earn(onsets))

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from mdrlbt.learning.brains import BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.rl.config import BrainSettings
 
 PPO_STEPS_PER_COPY = 128

@@ -43,9 +43,9 @@ from mdrlbt.learning.attachment import (
     constant_ports,
     subtree_learns,
 )
-from mdrlbt.learning.brains import OptionBrain
 from mdrlbt.learning.node_types import LEARNING_MODES as MODES
 from mdrlbt.learning.node_types import REWARD_MODES
+from mdrlbt.learning.option_brain import OptionBrain
 
 
 @dataclass(frozen=True, slots=True)

@@ -27,8 +27,13 @@ class ActionSpace:
     low: np.ndarray | None = None
     high: np.ndarray | None = None
 
+    @property
+    def passes_through(self) -> bool:
+        """Whether the environment takes the learner's actions as they are."""
+        return self.discrete or self.low is None or self.high is None
+
     def to_env(self, actions: np.ndarray) -> np.ndarray:
-        if self.discrete or self.low is None or self.high is None:
+        if self.passes_through:
             return actions
         unit = np.clip(actions, -1.0, 1.0)
         return self.low + (unit + 1.0) * (0.5 * (self.high - self.low))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from mdrlbt.learning.brains import BrainSpec
+from mdrlbt.learning.brain_specs import BrainSpec
 from mdrlbt.rl.config import BrainSettings
 
 DEFAULT_BUDGET = BrainSettings.model_fields["max_steps"].default

@@ -57,8 +57,9 @@ import numpy.typing as npt
 
 from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
-from mdrlbt.learning.brains import Brain, OptionBrain
-from mdrlbt.learning.rewards import EVENTS, RewardLedger
+from mdrlbt.learning.brains import Brain
+from mdrlbt.learning.option_brain import OptionBrain
+from mdrlbt.learning.transitions import EVENTS, RewardLedger
 
 DEFAULT_MAX_ROUNDS = 8
 

@@ -34,7 +34,8 @@ from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.attachment import LearningRuntime, attach_brains
-from mdrlbt.learning.brains import Brain, BrainKind, BrainSpec, learner_factory
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, learner_factory
+from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.node_kinds import default_registry

@@ -21,7 +21,7 @@ import numpy as np
 from mdrlbt.bt.node import TreeNode
 from mdrlbt.learning.attachment import Goal
 from mdrlbt.learning.brains import Brain
-from mdrlbt.learning.rewards import EVENTS
+from mdrlbt.learning.transitions import EVENTS
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.scenario_catalog import ACTION_SPACES, GOAL_PREDICATES
 from mdrlbt.sim.world import World

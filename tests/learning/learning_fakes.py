@@ -14,9 +14,10 @@ from mdrlbt.bt.ports import Constant
 from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SUCCESS, Status
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.attachment import CopyLearning, LearningRuntime, attach_brains
-from mdrlbt.learning.brains import Brain, BrainKind, BrainSpec, learner_factory
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, learner_factory
+from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.observers import ArrayObserver, Observer
-from mdrlbt.learning.rewards import EVENTS
+from mdrlbt.learning.transitions import EVENTS
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.run.episodes import EpisodeLoop

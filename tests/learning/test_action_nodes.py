@@ -19,7 +19,7 @@ from mdrlbt.bt.decorators import ForceSuccess
 from mdrlbt.bt.sequences import Sequence
 from mdrlbt.bt.timing import Timeout
 from mdrlbt.learning.action_node import Learn
-from mdrlbt.learning.brains import BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.rl.transitions import ActionSpace
 
 MOVE4 = ActionSpace(True, 4)

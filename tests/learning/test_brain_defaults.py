@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mdrlbt.learning.brains import BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.rl.config import BrainSettings
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from learning_fakes import settings
 
-from mdrlbt.learning.brains import ActionBrain, BrainKind, BrainSpec
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec
+from mdrlbt.learning.brains import ActionBrain
 from mdrlbt.learning.observers import ArrayObserver
-from mdrlbt.learning.rewards import RewardLedger
+from mdrlbt.learning.transitions import RewardLedger
 from mdrlbt.rl.transitions import ActionSpace, Decision
 
 

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 import torch
 
-from mdrlbt.learning.brains import ActionBrain, BrainKind, BrainSpec
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec
+from mdrlbt.learning.brains import ActionBrain
 from mdrlbt.learning.checkpoints import read_checkpoint, restore_brains, save_checkpoint
-from mdrlbt.learning.rewards import RewardLedger
+from mdrlbt.learning.transitions import RewardLedger
 from mdrlbt.rl.algorithms import make_learner
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.driver import make_vector_env, train

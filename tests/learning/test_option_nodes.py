@@ -24,7 +24,7 @@ from learning_fakes import (
 from mdrlbt.bt.sequences import Sequence
 from mdrlbt.bt.timing import Timeout
 from mdrlbt.learning.action_node import Learn
-from mdrlbt.learning.brains import BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
 from mdrlbt.rl.transitions import ActionSpace
 

@@ -16,7 +16,7 @@ from learning_fakes import (
 )
 
 from mdrlbt.learning.action_node import Learn
-from mdrlbt.learning.brains import BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.rl.transitions import ActionSpace
 
 MOVE4 = ActionSpace(True, 4)
