@@ -9,6 +9,10 @@ is done and is truncated at the time limit; ``info`` then carries its ``score`` 
 The vector env steps every copy on one ``World`` and resets finished copies in the same step
 (``AutoresetMode.SAME_STEP``): the returned observation of a finished copy is its new
 episode's first; its last is in ``info["final_obs"]``, with ``info["_final_obs"]`` the mask.
+
+There is no tree here, so nothing for the run path's ``prepare`` to compile or check: the
+loop belongs to the agent that steps the env (Stable-Baselines3, ``rl.driver``), and the
+env builds its ``World`` directly, as ``prepare`` does.
 """
 
 from __future__ import annotations

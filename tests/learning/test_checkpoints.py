@@ -177,35 +177,38 @@ def _nan_batch(size: int) -> Transitions:
     )
 
 
+def _diverges_keeping_weights_and_checkpoint(
+    learner: Any, path: Path, weights: list[torch.Tensor], message: str
+) -> None:
+    """The update raises ``message``; the checkpoint at ``path`` and the weights stay."""
+    saved = path.read_bytes()
+    before = [p.detach().clone() for p in weights]
+    with pytest.raises(TrainingDiverged, match=f"^{re.escape(message)}$"):
+        learner.update()
+    assert path.read_bytes() == saved
+    for got, expected in zip(weights, before, strict=True):
+        torch.testing.assert_close(got, expected, rtol=0, atol=0)
+
+
 def test_nan_loss_stops_training_and_keeps_the_previous_checkpoint(tmp_path: Path) -> None:
     learner = _trained(SETTINGS, seed=0, steps=128)
     path = save_checkpoint_of(learner, tmp_path / "brain.pt")
-    saved = path.read_bytes()
-    before = [p.detach().clone() for p in learner.network.parameters()]
     learner.record(_nan_batch(64))
     message = (
         "value loss is nan at update 3; training stopped before the optimizer applied it "
         "(check rewards and observations for NaN/inf, or lower the learning rate)"
     )
-    with pytest.raises(TrainingDiverged, match=f"^{re.escape(message)}$"):
-        learner.update()
-    assert path.read_bytes() == saved
-    for got, expected in zip(learner.network.parameters(), before, strict=True):
-        torch.testing.assert_close(got, expected, rtol=0, atol=0)
+    weights = list(learner.network.parameters())
+    _diverges_keeping_weights_and_checkpoint(learner, path, weights, message)
 
 
 def test_nan_loss_stops_discrete_sac_before_its_optimizer_steps(tmp_path: Path) -> None:
     learner = make_learner(SAC_SETTINGS, 4, CARTPOLE)
     learner.record(_nan_batch(16))
     path = save_checkpoint_of(learner, tmp_path / "sac.pt")
-    saved = path.read_bytes()
-    before = [p.detach().clone() for p in learner.critic.parameters()]
     message = (
         "critic loss is nan at update 1; training stopped before the optimizer applied it "
         "(check rewards and observations for NaN/inf, or lower the learning rate)"
     )
-    with pytest.raises(TrainingDiverged, match=f"^{re.escape(message)}$"):
-        learner.update()
-    assert path.read_bytes() == saved
-    for got, expected in zip(learner.critic.parameters(), before, strict=True):
-        torch.testing.assert_close(got, expected, rtol=0, atol=0)
+    weights = list(learner.critic.parameters())
+    _diverges_keeping_weights_and_checkpoint(learner, path, weights, message)
