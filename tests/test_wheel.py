@@ -106,7 +106,7 @@ def test_validate_finds_a_builtin_tree_by_its_checkout_path(installed: Installed
 
 
 def test_eval_of_a_builtin_tree_matches_the_checkout(installed: Installed) -> None:
-    from mdrlbt.evaluate import evaluate
+    from mdrlbt.evaluation import evaluate
 
     done = installed.run("eval", "trees/exp1_bt.yaml", "--episodes", "64", "--json")
     there = json.loads(done.stdout)

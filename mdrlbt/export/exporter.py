@@ -23,7 +23,8 @@ from mdrlbt.export.tree_file import (
     exported_document,
     tree_xml,
 )
-from mdrlbt.learning.brain import Brain, BrainKind
+from mdrlbt.learning.brain_specs import BrainKind
+from mdrlbt.learning.brains import Brain
 from mdrlbt.sim.scenario_catalog import is_scenario_path
 
 TREE_FILE = "tree.xml"

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mdrlbt.learning.brain import Brain
+from mdrlbt.learning.brains import Brain
 
 
 @dataclass(frozen=True)
@@ -26,17 +26,17 @@ class LoadedBrains:
 
 def load_brains(run_dir: Path, checkpoint: Path | None = None) -> LoadedBrains:
     """The brains of the run at ``run_dir`` at its latest checkpoint (or ``checkpoint``)."""
-    from mdrlbt.training.trained import load_run
+    from mdrlbt.evaluation import load_run
 
     run = load_run(run_dir, checkpoint)
-    session = run.session(1, 0)
+    prepared = run.prepare(1, 0)
     return LoadedBrains(
-        run.tree_path, _task_file(run.config), run.checkpoint, session.brains, session.runner.world
+        run.tree_path, _task_file(run.config), run.checkpoint, prepared.brains, prepared.sim
     )
 
 
 def _task_file(config: dict[str, Any]) -> Path:
-    from mdrlbt.training.setup import run_task_file
+    from mdrlbt.training.run_dir import run_task_file
 
     recorded = run_task_file(config)
     if recorded is None:

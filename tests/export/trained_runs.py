@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mdrlbt.training import load_run, train
+from mdrlbt.evaluation import load_run
+from mdrlbt.training import train
 
 NET = "network_settings: {hidden_units: 32, num_layers: 2, normalize: true}"
 TREES = {
@@ -125,22 +126,12 @@ def recorded_observations(
     plays greedy episodes; brains that decide rarely (planners) are topped up with recorded
     rows under small noise and every mask that allows a child. Also the run's brains, as
     the checkpoint restored them."""
-    from mdrlbt.evaluate import EvalLoop
-
-    run = load_run(run_dir)
-    session = run.session(32, seed)
+    prepared = load_run(run_dir).prepare(32, seed)
     recorders = {}
-    for name, brain in session.brains.items():
+    for name, brain in prepared.brains.items():
         recorders[name] = Recorder(brain.learner, [], [])
         brain.learner = recorders[name]
-    runner = session.runner
-
-    def restart(copies: np.ndarray) -> None:
-        for copy in copies.tolist():
-            session.trees[copy].halt()
-        session.runtime.ledger[copies] = 0.0
-
-    loop = EvalLoop(runner.world, runner.loop.tick, restart, runner.action_out, runner.answerers)
+    loop = prepared.loop
     episodes = 32
     while True:
         loop.run(episodes)
@@ -151,7 +142,7 @@ def recorded_observations(
     rng = np.random.default_rng(seed)
     found = {}
     for name, recorder in recorders.items():
-        brain = session.brains[name]
+        brain = prepared.brains[name]
         brain.learner = recorder.learner
         obs = np.concatenate(recorder.obs)
         masks = None
@@ -166,4 +157,4 @@ def recorded_observations(
                 every = (np.arange(1, 2**choices)[:, None] >> np.arange(choices)) & 1
                 masks = np.concatenate([masks, every[rng.integers(0, len(every), len(pick))] > 0])
         found[name] = (obs[:rows].astype(np.float32), None if masks is None else masks[:rows])
-    return found, session.brains
+    return found, prepared.brains
