@@ -26,8 +26,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from mdrlbt.evaluate import copies_for, prepare
+
 from mdrlbt.export.exporter import brain_model
 from mdrlbt.export.onnx_backend import onnx_acting
 from mdrlbt.export.onnx_policy import OnnxPolicy

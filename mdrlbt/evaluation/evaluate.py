@@ -17,7 +17,7 @@ from typing import Any
 from mdrlbt.dsl.diagnostics import Diagnostic
 from mdrlbt.dsl.model import TreeDocument
 from mdrlbt.run.episodes import EpisodeLog
-from mdrlbt.run.prepare import PreparedRun
+from mdrlbt.run.prepare import ActingFactory, PreparedRun
 from mdrlbt.run.prepare import prepare as run_prepare
 
 DEFAULT_ENVS = 256
@@ -102,15 +102,21 @@ def untrained_learning_nodes(doc: TreeDocument) -> list[Diagnostic]:
 
 
 def prepare(
-    path: str, envs: int, seed: int, deterministic: bool = True, checkpoint: Path | None = None
+    path: str,
+    envs: int,
+    seed: int,
+    deterministic: bool = True,
+    checkpoint: Path | None = None,
+    acting: ActingFactory | None = None,
 ) -> PreparedRun:
-    """``path`` in a world of ``envs`` copies, ready for ``loop.measure``: a tree file of
-    normal nodes as written, or a training run directory with its brains acting from its
-    latest checkpoint (or ``checkpoint``), greedy unless ``deterministic`` is false."""
+    """``path`` in a world of ``envs`` copies, ready for ``loop.run``: a tree file of normal
+    nodes as written, or a training run directory with its brains acting from its latest
+    checkpoint (or ``checkpoint``), greedy unless ``deterministic`` is false, each through
+    ``acting`` when given."""
     if Path(path).is_dir():
         from mdrlbt.evaluation.trained import load_run
 
-        return load_run(path, checkpoint).prepare(envs, seed, deterministic)
+        return load_run(path, checkpoint).prepare(envs, seed, deterministic, acting)
     return run_prepare(path, envs, seed, brains=None, checks=(untrained_learning_nodes,))
 
 
@@ -127,12 +133,13 @@ def evaluate(
     on_progress: Callable[[int], None] | None = None,
     first_episode: int = 0,
     deterministic: bool = True,
+    acting: ActingFactory | None = None,
 ) -> tuple[EvalSummary, EpisodeLog]:
     """Evaluate the tree at ``path`` on exactly ``episodes`` episodes, those numbered from
     ``first_episode`` on; a trained run's policies act greedily unless ``deterministic`` is
-    false."""
+    false, each through ``acting`` when given."""
     copies = copies_for(episodes, envs)
-    run = prepare(path, copies, seed, deterministic)
+    run = prepare(path, copies, seed, deterministic, acting=acting)
     log = run.loop.run(episodes, on_progress, first_episode)
     summary = EvalSummary.of(
         log, path, run.scenario, copies, seed, not deterministic, first_episode

@@ -15,7 +15,7 @@ from typing import Any
 
 from mdrlbt.learning.checkpoints import latest_checkpoint
 from mdrlbt.rl.errors import CheckpointError
-from mdrlbt.run.prepare import Acting, PreparedRun, prepare
+from mdrlbt.run.prepare import Acting, ActingFactory, PreparedRun, prepare
 from mdrlbt.training.run_dir import read_config, run_task_file
 
 
@@ -26,14 +26,21 @@ class TrainedRun:
     tree_path: Path
     checkpoint: Path
 
-    def prepare(self, envs: int, seed: int, deterministic: bool = True) -> PreparedRun:
-        """The run in a world of ``envs`` copies, its brains acting from the checkpoint."""
+    def prepare(
+        self,
+        envs: int,
+        seed: int,
+        deterministic: bool = True,
+        acting: ActingFactory | None = None,
+    ) -> PreparedRun:
+        """The run in a world of ``envs`` copies, its brains acting from the checkpoint
+        (through ``acting(name, brain)`` when given)."""
         return prepare(
             self.tree_path,
             envs,
             seed,
             task_file=run_task_file(self.config),
-            brains=Acting(self.checkpoint, deterministic),
+            brains=Acting(self.checkpoint, deterministic, acting),
         )
 
 

@@ -1,6 +1,6 @@
 """``mdrlbt eval RUN --backend onnx``: every brain of a trained run acts through onnxruntime,
 from the very model ``mdrlbt export`` writes for it (``exporter.brain_model``), in place of
-its learner. The evaluation itself is unchanged (``mdrlbt.evaluate``'s ``acting``): the
+its learner. The evaluation itself is unchanged (``mdrlbt.evaluation``'s ``acting``): the
 same episodes, the same per-episode noise for ``--stochastic``; only the acting differs.
 """
 
@@ -14,7 +14,7 @@ from mdrlbt.export.onnx_policy import OnnxPolicy
 
 
 def onnx_acting(run_dir: str | Path) -> Any:
-    """An ``mdrlbt.evaluate.ActingFactory``: each brain's exported model in onnxruntime."""
+    """An ``mdrlbt.run.prepare.ActingFactory``: each brain's exported model in onnxruntime."""
     run_name = Path(run_dir).name
 
     def acting(name: str, brain: Any) -> OnnxPolicy:

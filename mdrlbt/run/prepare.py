@@ -51,6 +51,10 @@ LEARNING_CLASSES: dict[str, type] = {
 }
 DocumentCheck = Callable[[TreeDocument], list[Diagnostic]]
 """A caller's own check of the compiled document (evaluation refuses untrained trees)."""
+ActingFactory = Callable[[str, Brain], Any]
+"""Given a trained brain's name and the brain (its learner restored from the checkpoint),
+what acts for it instead of the learner: anything with the learners' ``act`` (an exported
+brain run by onnxruntime, ``mdrlbt.export.onnx_backend``)."""
 
 
 @dataclass(frozen=True)
@@ -69,6 +73,8 @@ class Acting:
 
     checkpoint: Path
     deterministic: bool = True
+    backend: ActingFactory | None = None
+    """What acts for each brain instead of its learner (None: the learner)."""
 
 
 LEARNING = Learning()
@@ -277,7 +283,9 @@ def _act_from(run: PreparedRun, acting: Acting) -> None:
 
     path = acting.checkpoint
     restore_brains(read_checkpoint(path), run.brains, path, False)
-    for index, brain in enumerate(run.brains.values()):
+    for index, (name, brain) in enumerate(run.brains.items()):
+        if acting.backend is not None:
+            brain.learner = acting.backend(name, brain)
         brain.learning = False
         brain.deterministic = acting.deterministic
         brain.action_noise = EpisodeActionNoise(run.world, index).rows

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from mdrlbt import cli
-from mdrlbt.evaluate import prepare
+from mdrlbt.evaluation import prepare
 from mdrlbt.export.onnx_backend import onnx_acting
 from mdrlbt.export.onnx_policy import OnnxPolicy
 
