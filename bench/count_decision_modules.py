@@ -1,14 +1,15 @@
 """How many mdrlbt modules one decision passes through, from ``Learn.tick`` to the world's
 step and back.
 
-    python bench/count_decision_modules.py [TREE]     # default trees/exp1_bt_ppo.yaml
+    python bench/count_decision_modules.py [TREE] [--returns]   # default trees/exp1_bt_ppo.yaml
 
 The tree is prepared for training in one copy (so no other copy's tick interleaves) and run
 for ``WARM_UP`` control steps, until its brains are past their first decisions; then one
 more control step is taken under ``sys.setprofile``. Counting starts when ``Learn.tick`` is
-entered and ends with the control step. A module *passes the decision* when a function of it
-is called, or when a call returns into it (the loop that called the brain, the tree that
-ticked the node). Two counts:
+entered and ends with the control step. A module is *entered* when a function of it is
+called; with ``--returns`` also when a call returns into it (the loop that called the brain,
+the tree that ticked the node). "Crossings" count the calls (and returns) from one module
+into another. Two counts:
 
 - every module: the learner's own modules (networks, normalizers, sampling, buffers) too;
 - the run path: the learner (its ``act``, ``record``, ``ready``) and the world (its
@@ -116,7 +117,9 @@ def count(
 
 
 def main() -> None:
-    tree = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "trees" / "exp1_bt_ppo.yaml"
+    args = [arg for arg in sys.argv[1:] if arg != "--returns"]
+    returns = "--returns" in sys.argv[1:]
+    tree = Path(args[0]) if args else ROOT / "trees" / "exp1_bt_ppo.yaml"
     step = control_step(tree)
     for _ in range(WARM_UP):
         if step() is not None:
@@ -124,7 +127,7 @@ def main() -> None:
     for label, leaves in (("every module", WORLD), ("the run path", WORLD + LEARNERS)):
         if label == "the run path":
             step()  # a fresh decision for the second count
-        met, crossings = count(step, leaves)
+        met, crossings = count(step, leaves, returns)
         print(f"{label}: {len(met)} modules, {crossings} crossings between modules")
         for module in met:
             print(f"    {module}")
