@@ -69,6 +69,18 @@ def _check_output(command: str, path: Path | None, option: str) -> None:
         refuse(command, str(error))
 
 
+def _recording_path(path: str, seed: int, stochastic: bool) -> Path:
+    """Where ``eval --record`` writes: the run's ``recordings/`` folder, or beside the
+    current folder for a tree file."""
+    from mdrlbt.cli.recordings import RECORDINGS_DIR
+
+    name = f"eval-seed{seed}{'-stochastic' if stochastic else ''}.mdrlrec"
+    source = Path(path)
+    if source.is_dir():
+        return source / RECORDINGS_DIR / name
+    return Path(f"{source.stem}-{name}")
+
+
 def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], None]:
     """A progress callback that redraws once per thousandth of ``total`` episodes (episodes
     end a few at a time, thousands of times per run)."""
@@ -113,6 +125,19 @@ def eval_command(
             "brain's exported model, as mdrlbt export writes it, in onnxruntime).",
         ),
     ] = Backend.TORCH,
+    record: Annotated[
+        int,
+        typer.Option(
+            "--record",
+            min=0,
+            metavar="N",
+            help="Record the first N episodes (for 'mdrlbt view' and 'mdrlbt trace'): into "
+            "RUN/recordings/ for a run, else TREE.mdrlrec (or --record-to).",
+        ),
+    ] = 0,
+    record_to: Annotated[
+        Path | None, typer.Option("--record-to", help="Where --record writes (.mdrlrec).")
+    ] = None,
 ) -> None:
     """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
     and time and the completion rate."""
@@ -134,6 +159,11 @@ def eval_command(
         from mdrlbt.export.onnx_backend import onnx_acting
 
         acting = onnx_acting(path)
+    recording_out = None
+    if record:
+        recording_out = record_to or _recording_path(path, seed, stochastic)
+        recording_out.parent.mkdir(parents=True, exist_ok=True)
+        _check_output("eval", recording_out, "--record-to")
     copies = copies_for(episodes, envs)
     try:
         run = prepare(
@@ -151,9 +181,26 @@ def eval_command(
         console=Console(stderr=True),
         transient=True,
     )
+    recorder = None
+    if record:
+        from mdrlbt.evaluation.evaluate import record as record_episodes
+
+        recorder = record_episodes(
+            run,
+            min(record, episodes),
+            path,
+            seed,
+            stochastic,
+            "" if chosen is None else str(chosen),
+        )
     with progress:
         task = progress.add_task("episodes", total=episodes)
         log = run.loop.run(episodes, _every_permille(episodes, progress, task))
+    if recorder is not None and recording_out is not None:
+        from mdrlbt.recording.format import write_recording
+
+        write_recording(recorder.recording(), recording_out)
+        typer.echo(f"recorded {min(record, episodes)} episodes in {recording_out}", err=True)
     summary = EvalSummary.of(log, path, run.scenario, copies, seed, stochastic)
     if as_json:
         typer.echo(summary_json(summary))
@@ -175,17 +222,23 @@ def render_command(
     checkpoint: Annotated[
         str | None, typer.Option("--checkpoint", metavar="STEP|FILE", help=CHECKPOINT_HELP)
     ] = None,
+    record: Annotated[
+        Path | None,
+        typer.Option("--record", help="Also write the episode as a recording (.mdrlrec)."),
+    ] = None,
 ) -> None:
-    """Draw one episode of a tree or a trained run from above as an animated GIF."""
+    """Draw one episode of a tree or a trained run from above as an animated GIF (and with
+    --record write it as a recording for 'mdrlbt view')."""
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.evaluation.episode_gif import render_episode
     from mdrlbt.rl.errors import CheckpointError
     from mdrlbt.training.run_dir import RunDirError
 
     _check_output("render", out, "--out")
+    _check_output("render", record, "--record")
     path, chosen = run_target("render", tree, checkpoint)
     try:
-        trace, renderer = render_episode(path, out, seed, chosen)
+        trace, renderer = render_episode(path, out, seed, chosen, record)
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     except (CheckpointError, RunDirError) as error:

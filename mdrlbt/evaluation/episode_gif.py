@@ -31,13 +31,20 @@ class EpisodeTrace:
 
 
 def record_episode(
-    path: str, seed: int, checkpoint: Path | None = None
+    path: str, seed: int, checkpoint: Path | None = None, recording: Path | None = None
 ) -> tuple[EpisodeTrace, Any]:
     """Run one episode of the tree (or trained run, at its latest checkpoint or
-    ``checkpoint``) at ``path`` in a one-copy world; the trace and world."""
-    from mdrlbt.evaluation.evaluate import prepare
+    ``checkpoint``) at ``path`` in a one-copy world; the trace and world. With
+    ``recording`` the episode is also written there as a recording (``mdrlbt view``)."""
+    from mdrlbt.evaluation.evaluate import prepare, record
 
     run = prepare(path, 1, seed, checkpoint=checkpoint)
+    recorder = None
+    if recording is not None:
+        recorder = record(
+            run, 1, path, seed, checkpoint="" if checkpoint is None else str(checkpoint)
+        )
+        recorder.started(np.arange(1))
     world = run.world
     state = world.state
     rows: list[tuple[np.ndarray, float, np.ndarray, np.ndarray, float]] = []
@@ -57,6 +64,11 @@ def record_episode(
     while len(run.loop.measure_step()) == 0:
         snapshot()
     snapshot()
+    if recorder is not None and recording is not None:
+        from mdrlbt.recording.format import write_recording
+
+        recorder.ended(np.arange(1))
+        write_recording(recorder.recording(), recording)
     trace = EpisodeTrace(
         agent_xy=np.array([r[0] for r in rows]),
         agent_yaw=np.array([r[1] for r in rows]),
@@ -66,15 +78,6 @@ def record_episode(
         score=float(world.scores()[0]),
     )
     return trace, world
-
-
-def _object_colours(world: Any) -> list[tuple[float, float, float]]:
-    model = world.scene.model
-    colours = []
-    for mocap in world.scene.object_mocap:
-        body = int(np.flatnonzero(model.body_mocapid == mocap)[0])
-        colours.append(tuple(float(c) for c in model.geom_rgba[model.body_geomadr[body], :3]))
-    return colours
 
 
 def _draw_walls(axis: Any, world: Any) -> None:
@@ -107,7 +110,7 @@ def write_topdown_gif(trace: EpisodeTrace, world: Any, out: Path, title: str) ->
     discs = []
     labels = []
     for index, (name, colour) in enumerate(
-        zip(world.rules.object_names, _object_colours(world), strict=True)
+        zip(world.rules.object_names, world.object_colours(), strict=True)
     ):
         disc = Circle(tuple(trace.object_xy[0, index]), radii[index], color=colour, zorder=2)
         axis.add_patch(disc)
@@ -185,11 +188,15 @@ def write_mujoco_gif(trace: EpisodeTrace, world: Any, renderer: Any, out: Path) 
 
 
 def render_episode(
-    path: str, out: Path, seed: int = 0, checkpoint: Path | None = None
+    path: str,
+    out: Path,
+    seed: int = 0,
+    checkpoint: Path | None = None,
+    recording: Path | None = None,
 ) -> tuple[EpisodeTrace, str]:
-    """Record one episode and write it to ``out``; returns the trace and the renderer used
-    (``"mujoco"`` or ``"matplotlib"``)."""
-    trace, world = record_episode(path, seed, checkpoint)
+    """Record one episode and write it to ``out`` (and as a recording to ``recording``);
+    returns the trace and the renderer used (``"mujoco"`` or ``"matplotlib"``)."""
+    trace, world = record_episode(path, seed, checkpoint, recording)
     renderer = _mujoco_renderer(world)
     if renderer is not None:
         write_mujoco_gif(trace, world, renderer, out)

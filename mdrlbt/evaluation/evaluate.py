@@ -120,6 +120,28 @@ def prepare(
     return run_prepare(path, envs, seed, brains=None, checks=(untrained_learning_nodes,))
 
 
+def record(
+    run: PreparedRun,
+    count: int,
+    source: str,
+    seed: int,
+    stochastic: bool = False,
+    checkpoint: str = "",
+    first_episode: int = 0,
+) -> Any:
+    """Record episodes ``first_episode`` to ``first_episode + count - 1`` of the next
+    ``run.loop.run``; the returned ``EpisodeRecorder`` gives them as ``recording()``."""
+    from mdrlbt.learning.transitions import EVENTS
+    from mdrlbt.recording.episode_recorder import EpisodeRecorder
+
+    recorder = EpisodeRecorder(
+        count, first_episode, run.world, run.loop.trees, list(run.brains.values()),
+        run.sim.event_counts, EVENTS, run.doc, source, seed, stochastic, checkpoint,
+    )  # fmt: skip
+    run.loop.recorder = recorder
+    return recorder
+
+
 def copies_for(episodes: int, envs: int) -> int:
     """How many copies to step: ``envs``, but never more than there are episodes."""
     return max(1, min(envs, episodes))

@@ -23,7 +23,7 @@ the learned reward of a child (equation 11). The brain of learning composite nod
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, ClassVar, Protocol
 
 import numpy as np
 
@@ -112,6 +112,21 @@ class RequestQueue:
         return slots, masks, plan
 
 
+class BrainWatch(Protocol):
+    """Told what a brain decided, for the copies it watches (``mdrlbt.recording``)."""
+
+    def answered(
+        self,
+        brain: Brain,
+        slots: np.ndarray,
+        obs: np.ndarray,
+        masks: np.ndarray | None,
+        decision: Decision,
+    ) -> None: ...
+
+    def option_ended(self, brain: Brain, slot: int, bonus: float) -> None: ...
+
+
 class Brain:
     """What both kinds of brain share: slots, observations, the request queue, the open and
     the staged transitions, the learner."""
@@ -136,6 +151,8 @@ class Brain:
         """Noise of a batch of requests from their copies (a stochastic evaluation's
         per-episode streams); ``None``: the learner's own generator."""
         self.updates: list[dict[str, float]] = []
+        self.watch: BrainWatch | None = None
+        """Told of every answer and every option's end (a recorder); ``None``: nobody."""
         self._copies: list[int] = []
         self._observers: list[Observer] = []
         self._observer_ids: list[int] = []
@@ -248,6 +265,8 @@ class Brain:
     def _start(self, slots: np.ndarray, obs: np.ndarray, masks: np.ndarray | None) -> Decision:
         """Decide for ``slots`` and open their transitions from the decisions."""
         decision = self.act(slots, obs, masks)
+        if self.watch is not None:
+            self.watch.answered(self, slots, obs, masks, decision)
         self.transitions.start(
             slots, obs, decision.actions, decision.log_probs, masks, self.requests.tick
         )
@@ -289,6 +308,8 @@ class Brain:
         transitions = self.transitions
         if not transitions.open[slot]:
             return
+        if self.watch is not None:
+            self.watch.option_ended(self, slot, bonus)
         transitions.add_reward(slot, bonus)
         self._earned(slot, bonus)
         one = np.array([slot], dtype=np.int64)

@@ -79,7 +79,7 @@
   }
 
   // ---- tree layout (top-down: leaves in order, parents centred over their children) -----
-  const BOX_W = 112, BOX_H = 36, GAP_X = 8, GAP_Y = 30, MIN_FIT = 0.6;
+  const BOX_W = 122, BOX_H = 36, GAP_X = 8, GAP_Y = 30, MIN_FIT = 0.6;
   const place = new Array(nodeCount + 1);
   let leaves = 0, depthMax = 0;
   function layout(uid, depth) {
@@ -140,12 +140,20 @@
         g.appendChild(name);
       }
       if (n.learning) {
+        // a tab on the box's top edge, clear of the labels
+        const tab = document.createElementNS(SVG, "rect");
+        tab.setAttribute("class", "tab");
+        tab.setAttribute("x", BOX_W - 44);
+        tab.setAttribute("y", -7);
+        tab.setAttribute("width", 40);
+        tab.setAttribute("height", 11);
+        g.appendChild(tab);
         const badge = document.createElementNS(SVG, "text");
         badge.setAttribute("class", "badge");
-        badge.setAttribute("x", BOX_W - 6);
-        badge.setAttribute("y", 11);
-        badge.setAttribute("text-anchor", "end");
-        badge.textContent = "LEARN";
+        badge.setAttribute("x", BOX_W - 24);
+        badge.setAttribute("y", 2);
+        badge.setAttribute("text-anchor", "middle");
+        badge.textContent = "learns";
         g.appendChild(badge);
       }
       const tip = document.createElementNS(SVG, "title");
@@ -173,7 +181,10 @@
   const context = canvas.getContext("2d");
   let extent = 1;
   arena.walls.forEach((w) => {
-    extent = Math.max(extent, Math.abs(w[0]) + Math.abs(w[2]) + Math.abs(w[3]), Math.abs(w[1]) + Math.abs(w[2]) + Math.abs(w[3]));
+    // the corners of a wall rotated by (cos, sin) reach this far from the centre
+    const reachX = Math.abs(w[4]) * w[2] + Math.abs(w[5]) * w[3];
+    const reachY = Math.abs(w[5]) * w[2] + Math.abs(w[4]) * w[3];
+    extent = Math.max(extent, Math.abs(w[0]) + reachX, Math.abs(w[1]) + reachY);
   });
   const hasArena = arena.walls.length > 0 || arena.objects.length > 0;
   const TAG_COLOURS = ["#d97706", "#dc2626", "#7c3aed", "#0891b2", "#16a34a", "#db2777", "#65a30d", "#475569"];
@@ -257,7 +268,7 @@
   function bar(label, p, chosen, masked) {
     const row = document.createElement("div");
     row.className = "bar" + (chosen ? " chosen" : "") + (masked ? " masked" : "");
-    row.appendChild(text("span", clip(label, 14)));
+    row.appendChild(text("span", clip(label, 16)));
     const track = document.createElement("div");
     track.className = "track";
     const fill = document.createElement("div");

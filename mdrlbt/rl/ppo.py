@@ -50,7 +50,7 @@ from mdrlbt.rl.sampling import (
     numpy_masked_log_softmax,
 )
 from mdrlbt.rl.schedules import BETA_FLOOR, EPSILON_FLOOR, LEARNING_RATE_FLOOR, Decayed
-from mdrlbt.rl.transitions import ActionSpace, Decision, Transitions
+from mdrlbt.rl.transitions import ActionSpace, Decision, Explanation, Transitions
 
 
 class PPO:
@@ -144,6 +144,19 @@ class PPO:
         if self.space.discrete:
             return policy_of(self, Head.CATEGORICAL, self.policy)
         return policy_of(self, Head.GAUSSIAN, self.policy, self.log_std)
+
+    def explain(self, obs: np.ndarray, mask: np.ndarray | None = None) -> Explanation:
+        """The policy's probabilities and the extrinsic value head's estimate for ``B``
+        requests (no noise is drawn, nothing changes)."""
+        normalized = self.normalizer.normalize(obs)
+        out = self.policy(normalized)
+        if self.space.discrete:
+            probs = np.exp(numpy_masked_log_softmax(out, mask))
+        else:
+            probs = np.full(out.shape, np.nan, dtype=np.float32)
+        with torch.no_grad():
+            values = self.network.split(self.network(torch.from_numpy(normalized)))[1][:, 0]
+        return Explanation(probs.astype(np.float32, copy=False), values.numpy())
 
     def _uniform(self, shape: tuple[int, ...]) -> np.ndarray:
         """Noise from the learner's torch generator, so one saved state covers all sampling."""

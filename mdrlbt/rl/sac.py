@@ -20,7 +20,7 @@ from mdrlbt.rl.inference import Head, InferencePolicy, policy_of
 from mdrlbt.rl.networks import SquashedGaussianActor, TwinCritic
 from mdrlbt.rl.off_policy import OffPolicyLearner, SampledBatch
 from mdrlbt.rl.sampling import ActionNoise, numpy_squashed_gaussian, squashed_gaussian_sample
-from mdrlbt.rl.transitions import ActionSpace, Decision
+from mdrlbt.rl.transitions import ActionSpace, Decision, Explanation
 
 
 class SAC(OffPolicyLearner):
@@ -67,6 +67,16 @@ class SAC(OffPolicyLearner):
     def inference_policy(self) -> InferencePolicy:
         """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
         return policy_of(self, Head.SQUASHED_GAUSSIAN, self.numpy_actor)
+
+    def explain(self, obs: np.ndarray, mask: np.ndarray | None = None) -> Explanation:
+        """No probabilities (continuous actions: NaN) and the critics' lower estimate of the
+        greedy action, ``min Q(s, tanh(mean))``, for ``B`` requests."""
+        normalized = self.normalizer.normalize(obs)
+        mean = self.numpy_actor(normalized)[:, : self.space.size]
+        with torch.inference_mode():
+            pair = torch.from_numpy(np.concatenate([normalized, np.tanh(mean)], -1))
+            values = self.critic(pair).min(0).values.squeeze(-1)
+        return Explanation(np.full(mean.shape, np.nan, dtype=np.float32), values.numpy())
 
     def gradient_step(self, batch: SampledBatch) -> dict[str, float | torch.Tensor]:
         mean, log_std = self.actor(batch.obs)

@@ -27,7 +27,7 @@ from mdrlbt.rl.sampling import (
     mask_tensor,
     masked_logits,
 )
-from mdrlbt.rl.transitions import ActionSpace, Decision
+from mdrlbt.rl.transitions import ActionSpace, Decision, Explanation
 
 
 class DiscreteSAC(OffPolicyLearner):
@@ -64,6 +64,16 @@ class DiscreteSAC(OffPolicyLearner):
         """What ``act`` computes, as arrays (``mdrlbt.rl.inference``)."""
         body = numpy_sequential(self.actor, self.settings.network_settings.activation)
         return policy_of(self, Head.CATEGORICAL, body)
+
+    def explain(self, obs: np.ndarray, mask: np.ndarray | None = None) -> Explanation:
+        """The policy's probabilities and its soft value ``Σ π (min Q - α log π)`` for ``B``
+        requests (no noise is drawn, nothing changes)."""
+        with torch.inference_mode():
+            normalized = torch.from_numpy(self.normalizer.normalize(obs))
+            pi, log_pi = self._policy(normalized, mask_tensor(mask))
+            q = self.critic(normalized).min(0).values
+            soft = (pi * (q - self.alpha * torch.where(pi > 0, log_pi, 0.0))).sum(-1)
+        return Explanation(pi.numpy(), soft.numpy())
 
     def _policy(
         self, obs: torch.Tensor, mask: torch.Tensor | None

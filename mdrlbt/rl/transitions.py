@@ -48,6 +48,15 @@ class Decision:
 
 
 @dataclass(frozen=True)
+class Explanation:
+    """What a learner would answer, for a viewer: every action's probability (``[B, A]``;
+    NaN for continuous actions) and the critic's value estimate (``[B]``)."""
+
+    probs: np.ndarray
+    values: np.ndarray
+
+
+@dataclass(frozen=True)
 class Transitions:
     """A batch of ``B`` finished transitions; each slot appears at most once per batch.
 

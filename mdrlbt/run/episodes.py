@@ -138,6 +138,21 @@ def finished(statuses: np.ndarray) -> np.ndarray:
     return (statuses == Status.SUCCESS) | (statuses == Status.FAILURE)
 
 
+class EpisodeWatch(Protocol):
+    """Told of every measured step and of episodes starting and ending while it is not
+    ``done`` (``mdrlbt.recording.episode_recorder.EpisodeRecorder``)."""
+
+    done: bool
+
+    def started(self, copies: npt.NDArray[np.intp]) -> None: ...
+
+    def before_tick(self) -> None: ...
+
+    def after_step(self, statuses: np.ndarray) -> None: ...
+
+    def ended(self, copies: npt.NDArray[np.intp]) -> None: ...
+
+
 class EpisodeLoop:
     def __init__(
         self,
@@ -173,6 +188,8 @@ class EpisodeLoop:
         self.episode_steps = np.zeros(n, dtype=np.int64)
         self._counts = world.event_counts().astype(np.float64) if learning else None
         self._onsets = np.zeros((n, len(EVENTS)))
+        self.recorder: EpisodeWatch | None = None
+        """Records measured episodes while it is not ``done`` (``run`` calls it)."""
         self.total_steps = 0
         """Control steps summed over copies (training's step counter, as ML-Agents')."""
         self.steps = 0
@@ -287,12 +304,21 @@ class EpisodeLoop:
         """One control step of the counting copies; returns those whose episode ended (their
         results are in the world's state until they are reset)."""
         world, counting = self.world, self.counting
+        recorder = self._recording()
+        if recorder is not None:
+            recorder.before_tick()
         statuses = self.tick(np.flatnonzero(counting))
         done_by_tree = finished(statuses) & counting
         if done_by_tree.any():
             world.mark_finished(done_by_tree)
         self._advance()
+        if recorder is not None:
+            recorder.after_step(statuses)
         return np.flatnonzero(counting & world.state.finished)  # type: ignore[attr-defined]
+
+    def _recording(self) -> EpisodeWatch | None:
+        recorder = self.recorder
+        return None if recorder is None or recorder.done else recorder
 
     def run(
         self,
@@ -311,6 +337,8 @@ class EpisodeLoop:
         everyone = np.arange(n)
         self.end_episodes(everyone)
         self.begin_episodes(everyone, first_episode=first_episode)
+        if (recorder := self._recording()) is not None:
+            recorder.started(everyone)
         started = min(n, episodes)
         self.counting[:] = everyone < started
         scores = np.empty(episodes)
@@ -331,12 +359,16 @@ class EpisodeLoop:
             walls[slots] = state.wall_contacts[ended]
             violations[slots] = state.violations[ended]
             recorded += len(ended)
+            if (recorder := self._recording()) is not None:
+                recorder.ended(ended)
             more = min(len(ended), episodes - started)
             self.counting[ended[more:]] = False
             if more:
                 again = ended[:more]
                 self.end_episodes(again)
                 self.begin_episodes(again)  # they take the next episodes, in copy order
+                if (recorder := self._recording()) is not None:
+                    recorder.started(again)
                 started += more
             if on_progress is not None:
                 on_progress(recorded)

@@ -255,6 +255,16 @@ class World:
         self._mocap[:, mocap, :2] = self.state.object_xy
         self._mocap[:, mocap, 2] = np.where(self.state.visible, self._object_z, HIDDEN_Z)
 
+    def object_colours(self) -> list[tuple[float, float, float]]:
+        """Every object's RGB (0-1) as its scene paints it, in ``rules.object_names`` order."""
+        model = self.scene.model
+        colours = []
+        for mocap in self.scene.object_mocap:
+            body = int(np.flatnonzero(model.body_mocapid == mocap)[0])
+            rgb = model.geom_rgba[model.body_geomadr[body], :3]
+            colours.append((float(rgb[0]), float(rgb[1]), float(rgb[2])))
+        return colours
+
     # ---- results
     def scores(self) -> npt.NDArray[np.float64]:
         return score(self.config, self.rules, self.state)

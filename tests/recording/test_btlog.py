@@ -99,12 +99,10 @@ def test_a_trace_reads_back_as_behaviortree_cpp_defines_it(title: str, tmp_path:
         assert 0 <= stamp - decision_start[int(decision)] < 10_000
 
 
-behaviortreepy = pytest.importorskip("behaviortreepy", reason="behaviortreepy (dev extra)")
-
-
 def _btcpp_trace(xml: str, ticks: int, out: Path) -> Trace:
     """The FileLogger2 file BehaviorTree.CPP writes while ticking ``xml`` ``ticks`` times
     (its writer thread empties its queue every 10 ms: wait until the file stops growing)."""
+    behaviortreepy = pytest.importorskip("behaviortreepy", reason="a dev extra")
     factory = behaviortreepy.BehaviorTreeFactory()
     tree = factory.create_tree_from_text(xml)
     logger = behaviortreepy.FileLogger(tree, str(out))

@@ -138,3 +138,29 @@ def test_playing_moves_through_the_decisions(browser: Chromium, tmp_path: Path) 
     )
     assert reached > 0
     assert browser.errors() == []
+
+
+def test_an_evaluated_episode_draws_its_arena(browser: Chromium, tmp_path: Path) -> None:
+    from mdrlbt.evaluation.evaluate import prepare, record
+
+    tree = str(Path(__file__).resolve().parents[2] / "trees" / "exp1_bt.yaml")
+    run = prepare(tree, 2, seed=1)
+    recorder = record(run, 2, tree, seed=1)
+    run.loop.run(2)
+    recording = recorder.recording()
+    page = tmp_path / "view.html"
+    write_view(recording, page)
+    browser.open(page)
+    assert browser.evaluate("document.querySelectorAll('#episode option').length") == 2
+    episode = recording.episodes[1]
+    browser.evaluate("window.mdrlbtView.setEpisode(1)")
+    middle = episode.decisions // 2
+    assert browser.evaluate(SCRUB.replace("{k}", str(middle))) == middle
+    expected = episode.statuses_at(middle, len(recording.nodes))
+    statuses = ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
+    shown = dict(browser.evaluate(STATUSES))
+    assert shown == {n.uid: statuses[expected[n.uid]] for n in recording.nodes}
+    assert browser.evaluate(ARENA_INK) > 1000
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    browser.screenshot(ARTIFACTS / "view_exp1_bt.png")
+    assert browser.errors() == []
