@@ -25,6 +25,10 @@ TREE_OR_RUN_HELP = (
     "A tree file, a training run directory, or one of a run's checkpoint files "
     "(RUN/checkpoints/step_*.pt)."
 )
+EVAL_TARGET_HELP = (
+    "A tree file, a training run directory, one of a run's checkpoint files "
+    "(RUN/checkpoints/step_*.pt), or a folder mdrlbt export wrote (with --backend onnx)."
+)
 CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
 
 
@@ -95,9 +99,64 @@ def _every_permille(total: int, progress: Any, task: Any) -> Callable[[int], Non
     return update
 
 
+def _exported_folder(tree: Path, backend: Backend, checkpoint: str | None) -> bool:
+    """Whether ``tree`` is a folder ``mdrlbt export`` wrote, which only onnxruntime runs."""
+    from mdrlbt.export.manifest import MANIFEST_FILE, is_exported_folder
+
+    if not is_exported_folder(tree):
+        return False
+    if backend is not Backend.ONNX:
+        refuse(
+            "eval",
+            f"{tree} is an exported folder ({MANIFEST_FILE}): its brains run with --backend onnx",
+        )
+    if checkpoint is not None:
+        refuse(
+            "eval", f"{tree} is an exported folder: it has no checkpoints; leave out --checkpoint"
+        )
+    return True
+
+
+def _prepare_eval(
+    path: str, exported: bool, copies: int, seed: int, stochastic: bool, chosen: Path | None,
+    backend: Backend,
+) -> Any:  # fmt: skip
+    """The run ``eval`` plays (``run.prepare``'s ``PreparedRun``), or a one-line refusal.
+    An exported folder's imports no torch (run directories and checkpoints would)."""
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+
+    if exported:
+        from mdrlbt.export.manifest import ExportedFolderError
+        from mdrlbt.export.onnx_backend import prepare_exported
+
+        try:
+            return prepare_exported(path, copies, seed, deterministic=not stochastic)
+        except DiagnosticError as error:
+            exit_invalid(error.diagnostics)
+        except ExportedFolderError as error:
+            refuse("eval", str(error))
+    from mdrlbt.evaluation import prepare
+    from mdrlbt.rl.errors import CheckpointError
+    from mdrlbt.training.run_dir import RunDirError
+
+    try:
+        acting = None
+        if backend is Backend.ONNX:
+            from mdrlbt.export.onnx_backend import onnx_acting
+
+            acting = onnx_acting(path)
+        return prepare(
+            path, copies, seed, deterministic=not stochastic, checkpoint=chosen, acting=acting
+        )
+    except DiagnosticError as error:
+        exit_invalid(error.diagnostics)
+    except (CheckpointError, RunDirError) as error:
+        refuse("eval", str(error))
+
+
 def eval_command(
     tree: Annotated[
-        Path, typer.Argument(help=TREE_OR_RUN_HELP, metavar="TREE_OR_RUN", callback=tree_path)
+        Path, typer.Argument(help=EVAL_TARGET_HELP, metavar="TREE_OR_RUN", callback=tree_path)
     ],
     episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
     seed: Annotated[
@@ -122,7 +181,8 @@ def eval_command(
         typer.Option(
             "--backend",
             help="What runs a trained run's brains: torch (the learners) or onnx (each "
-            "brain's exported model, as mdrlbt export writes it, in onnxruntime).",
+            "brain's exported model, as mdrlbt export writes it, in onnxruntime; an "
+            "exported folder runs without torch).",
         ),
     ] = Backend.TORCH,
     record: Annotated[
@@ -144,35 +204,25 @@ def eval_command(
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.evaluation import EvalSummary, copies_for, prepare
+    from mdrlbt.evaluation import EvalSummary, copies_for
     from mdrlbt.evaluation.report import plot_distributions, summary_json, summary_table
-    from mdrlbt.rl.errors import CheckpointError
-    from mdrlbt.training.run_dir import RunDirError
 
     _check_output("eval", plot, "--plot")
-    path, chosen = run_target("eval", tree, checkpoint)
-    acting = None
-    if backend is Backend.ONNX:
-        if not Path(path).is_dir():
-            refuse("eval", f"--backend onnx runs a trained run's brains, and {path} is no run")
-        from mdrlbt.export.onnx_backend import onnx_acting
-
-        acting = onnx_acting(path)
+    exported = _exported_folder(tree, backend, checkpoint)
+    path, chosen = (str(tree), None) if exported else run_target("eval", tree, checkpoint)
+    if backend is Backend.ONNX and not Path(path).is_dir():
+        refuse(
+            "eval",
+            f"--backend onnx runs a trained run's brains or an exported folder's, and {path} "
+            "is neither",
+        )
     recording_out = None
     if record:
         recording_out = record_to or _recording_path(path, seed, stochastic)
         recording_out.parent.mkdir(parents=True, exist_ok=True)
         _check_output("eval", recording_out, "--record-to")
     copies = copies_for(episodes, envs)
-    try:
-        run = prepare(
-            path, copies, seed, deterministic=not stochastic, checkpoint=chosen, acting=acting
-        )
-    except DiagnosticError as error:
-        exit_invalid(error.diagnostics)
-    except (CheckpointError, RunDirError) as error:
-        refuse("eval", str(error))
+    run = _prepare_eval(path, exported, copies, seed, stochastic, chosen, backend)
     progress = Progress(
         "[progress.description]{task.description}",
         BarColumn(),

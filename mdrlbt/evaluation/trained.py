@@ -13,10 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mdrlbt.learning.checkpoints import latest_checkpoint
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.run.prepare import Acting, ActingFactory, PreparedRun, prepare
-from mdrlbt.training.run_dir import read_config, run_task_file
 
 
 @dataclass(frozen=True)
@@ -35,6 +33,8 @@ class TrainedRun:
     ) -> PreparedRun:
         """The run in a world of ``envs`` copies, its brains acting from the checkpoint
         (through ``acting(name, brain)`` when given)."""
+        from mdrlbt.training.run_dir import run_task_file
+
         return prepare(
             self.tree_path,
             envs,
@@ -46,6 +46,10 @@ class TrainedRun:
 
 def load_run(run_dir: str | Path, checkpoint: str | Path | None = None) -> TrainedRun:
     """The run in ``run_dir`` with its latest checkpoint (or ``checkpoint``)."""
+    # checkpoints and run directories load torch: only a trained run's evaluation needs them
+    from mdrlbt.learning.checkpoints import latest_checkpoint
+    from mdrlbt.training.run_dir import read_config
+
     run_dir = Path(run_dir)
     config = read_config(run_dir)
     path = Path(checkpoint) if checkpoint is not None else latest_checkpoint(run_dir)

@@ -6,7 +6,8 @@ layout of ``obs_0`` (each group's offset and size, in order, with the mean and s
 deviation the graph normalizes it by; an option brain's last group is its action mask, 1
 for each child it may choose), the action space, and the tensors of the file. Besides: the
 tool's version, the formats (this manifest's, ML-Agents' layout, the ONNX opset), the run
-and checkpoint exported, the tree file and its scenario.
+and checkpoint exported, the tree file and its scenario. ``read_manifest`` reads it back
+(``eval FOLDER --backend onnx``).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import json
 import re
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -101,3 +103,38 @@ def _one_line(match: re.Match[str]) -> str:
 def as_text(written: dict[str, Any]) -> str:
     """The manifest as indented JSON, each list of numbers on one line."""
     return _NUMBER_LIST.sub(_one_line, json.dumps(written, indent=2)) + "\n"
+
+
+class ExportedFolderError(Exception):
+    """An exported folder that cannot be run: the message names the file and what is wrong."""
+
+
+def is_exported_folder(path: Path) -> bool:
+    return path.is_dir() and (path / MANIFEST_FILE).is_file()
+
+
+def read_manifest(folder: Path) -> dict[str, Any]:
+    """The manifest of an exported folder, checked as far as running it needs: its format,
+    its tree file and every brain's file."""
+    path = folder / MANIFEST_FILE
+    try:
+        written = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ExportedFolderError(f"{path}: cannot be read ({error})") from None
+    if not isinstance(written, dict) or written.get("format") != FORMAT:
+        found = written.get("format") if isinstance(written, dict) else None
+        raise ExportedFolderError(
+            f"{path}: format {found!r} is not {FORMAT!r} (write it with mdrlbt export)"
+        )
+    tree, brains = written.get("tree"), written.get("brains")
+    if not isinstance(tree, str) or not (folder / tree).is_file():
+        raise ExportedFolderError(f"{path}: its tree file {tree!r} is not in {folder}")
+    if not isinstance(brains, dict):
+        raise ExportedFolderError(f"{path}: 'brains' must map each brain to its file")
+    for name, brain in brains.items():
+        file = brain.get("file") if isinstance(brain, dict) else None
+        if not isinstance(file, str) or not (folder / file).is_file():
+            raise ExportedFolderError(
+                f"{path}: brain {name!r} names the file {file!r}, which is not in {folder}"
+            )
+    return written

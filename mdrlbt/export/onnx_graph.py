@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 from mdrlbt.rl.inference import Head, InferencePolicy
-from mdrlbt.rl.sampling import LOG_STD_MAX, LOG_STD_MIN, MASKED_LOGIT
+from mdrlbt.rl.numpy_sampling import LOG_STD_MAX, LOG_STD_MIN, MASKED_LOGIT
 
 OPSET = 9
 """``SerializationSettings.onnx_opset`` of ML-Agents Release 22."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from mdrlbt.export import onnx_graph as names
 from mdrlbt.rl.inference import Head
-from mdrlbt.rl.sampling import (
+from mdrlbt.rl.numpy_sampling import (
     ActionNoise,
     check_mask,
     numpy_gaussian_log_prob,
@@ -49,6 +49,9 @@ class OnnxPolicy:
             self._sampling = [names.ACTION_LOG_PROBABILITIES]
             self._own_sample = names.DISCRETE_ACTIONS
         else:
+            outputs = {value.name: value for value in proto.graph.output}
+            shape = outputs[names.DETERMINISTIC_CONTINUOUS].type.tensor_type.shape
+            self.action_size = shape.dim[1].dim_value
             self._greedy = [names.DETERMINISTIC_CONTINUOUS, names.ACTION_MEAN, names.ACTION_LOG_STD]
             self._sampling = [names.ACTION_MEAN, names.ACTION_LOG_STD]
             self._own_sample = names.CONTINUOUS_ACTIONS

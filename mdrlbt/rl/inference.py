@@ -15,19 +15,21 @@ actions:
   clipped to [``LOG_STD_MIN``, ``LOG_STD_MAX``]; greedy is ``tanh(mean)``, a sample
   ``tanh(mean + ε exp(log_std))``.
 
-The arrays are copies: an export does not change when the learner trains on.
+The arrays are copies: an export does not change when the learner trains on. This module
+imports no torch (``Head`` names an exported brain's head where torch is not installed).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mdrlbt.rl.networks import NumpyMLP
-from mdrlbt.rl.normalizers import IdentityNormalizer, RunningNormalizer
+if TYPE_CHECKING:
+    from mdrlbt.rl.networks import NumpyMLP
+    from mdrlbt.rl.normalizers import RunningNormalizer
 
 
 class Head(StrEnum):
@@ -78,6 +80,8 @@ def dense_layers(
 
 def normalization_of(normalizer: RunningNormalizer) -> Normalization | None:
     """The normalization ``normalizer`` applies; None for the identity."""
+    from mdrlbt.rl.normalizers import IdentityNormalizer
+
     if isinstance(normalizer, IdentityNormalizer):
         return None
     return Normalization(

@@ -1,8 +1,10 @@
 """``prepare``: from a tree file to a world of copies with their trees, brains and loop.
 
 Every caller goes through it: ``train`` (brains start fresh and learn), ``eval`` and
-``render`` of a trained run (brains act from a checkpoint and never learn), ``eval`` and
-``render`` of a tree of normal nodes (no brains), and ``experiment`` through both. Steps:
+``render`` of a trained run (brains act from a checkpoint and never learn), ``eval`` of an
+exported folder (brains act from their ONNX files; no learner is built, torch is not
+loaded), ``eval`` and ``render`` of a tree of normal nodes (no brains), and ``experiment``
+through both. Steps:
 
 1. load and compile the tree (the learning node types bound to the classes that run them);
 2. check it against its scenario with the checks ``mdrlbt validate`` runs
@@ -34,7 +36,7 @@ from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.model import NodeDoc, TreeDocument
 from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.attachment import LearningRuntime, attach_brains
-from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, learner_factory
+from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory, learner_factory
 from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.defaults import with_defaults
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
@@ -52,9 +54,9 @@ LEARNING_CLASSES: dict[str, type] = {
 DocumentCheck = Callable[[TreeDocument], list[Diagnostic]]
 """A caller's own check of the compiled document (evaluation refuses untrained trees)."""
 ActingFactory = Callable[[str, Brain], Any]
-"""Given a trained brain's name and the brain (its learner restored from the checkpoint),
-what acts for it instead of the learner: anything with the learners' ``act`` (an exported
-brain run by onnxruntime, ``mdrlbt.export.onnx_backend``)."""
+"""Given a trained brain's name and the brain (its learner restored from the checkpoint, or
+None when acting from no checkpoint), what acts for it instead of the learner: anything with
+the learners' ``act`` (an exported brain run by onnxruntime, ``mdrlbt.export.onnx_backend``)."""
 
 
 @dataclass(frozen=True)
@@ -71,10 +73,27 @@ class Acting:
     ``deterministic``, else sampling, each copy from its episode's own noise stream
     (``EpisodeActionNoise``), so that every episode plays alike at any copy count."""
 
-    checkpoint: Path
+    checkpoint: Path | None
+    """None: no learner is built (nor torch loaded); ``backend`` acts for every brain from
+    the start (an exported folder's brains)."""
     deterministic: bool = True
     backend: ActingFactory | None = None
     """What acts for each brain instead of its learner (None: the learner)."""
+
+    def __post_init__(self) -> None:
+        if self.checkpoint is None and self.backend is None:
+            raise ValueError("acting from no checkpoint needs a backend to act for the brains")
+
+    def without_learners(self, brain: Brain) -> LearnerFactory:
+        """What ``Brain.finalize`` builds in place of a learner when there is no checkpoint:
+        the backend's acting object."""
+        backend = self.backend
+        assert backend is not None
+
+        def build(obs_size: int, space: ActionSpace, max_batch: int) -> Any:
+            return backend(brain.name, brain)
+
+        return build
 
 
 LEARNING = Learning()
@@ -195,8 +214,8 @@ def prepare(
     ``task_file`` is the scenario's task file when it is known already (a run directory's
     copy of the tree names its scenario as the original did, relative to the original's
     folder); else it is the one the tree names. ``brains`` is ``Learning`` (training),
-    ``Acting`` (a trained run) or None: a tree of normal nodes, run as written, whose trees
-    are built anew for every episode.
+    ``Acting`` (a trained run or an exported one) or None: a tree of normal nodes, run as
+    written, whose trees are built anew for every episode.
     """
     from mdrlbt.sim.world import World
 
@@ -256,7 +275,9 @@ def _start(
         context = contexts[copy]
         return blueprint.instantiate(context=context, clock=context.clock)
 
-    def learners(brain: Brain):  # noqa: ANN202
+    def learners(brain: Brain) -> LearnerFactory:
+        if isinstance(mode, Acting) and mode.checkpoint is None:
+            return mode.without_learners(brain)
         return learner_factory(brain.settings, seed + 1000 * order[brain.name])
 
     trees = [make_tree(copy) for copy in range(n_envs)]
@@ -277,14 +298,17 @@ def _start(
 
 
 def _act_from(run: PreparedRun, acting: Acting) -> None:
-    """Load every brain from the checkpoint; they act, greedy or sampling, and never learn."""
-    from mdrlbt.learning.checkpoints import read_checkpoint, restore_brains
+    """Load every brain from the checkpoint (if any); they act, greedy or sampling, and never
+    learn."""
     from mdrlbt.sim.episode_seeds import EpisodeActionNoise
 
     path = acting.checkpoint
-    restore_brains(read_checkpoint(path), run.brains, path, False)
+    if path is not None:
+        from mdrlbt.learning.checkpoints import read_checkpoint, restore_brains
+
+        restore_brains(read_checkpoint(path), run.brains, path, False)
     for index, (name, brain) in enumerate(run.brains.items()):
-        if acting.backend is not None:
+        if acting.backend is not None and path is not None:
             brain.learner = acting.backend(name, brain)
         brain.learning = False
         brain.deterministic = acting.deterministic

@@ -60,5 +60,5 @@ def test_the_onnx_backend_needs_a_run(tmp_path) -> None:  # noqa: ANN001
     tree = "trees/exp1_bt.yaml"
     result = runner.invoke(cli.app, ["eval", tree, "--episodes", "4", "--backend", "onnx"])
     assert result.exit_code == 2
-    assert result.stderr.endswith("is no run\n")
+    assert result.stderr.endswith("is neither\n")
     assert "--backend onnx runs a trained run's brains" in result.stderr
