@@ -31,6 +31,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("evaluation",),  # a tree or a trained run measured; its reports and GIFs
     ("experiment",),  # results tables: train and evaluate every row
     ("export",),  # trained runs as ONNX brains, BehaviorTree.CPP XML and a manifest
+    ("cluster",),  # experiments and evaluations on a Ray cluster (the optional ray extra)
     ("cli",),  # the commands
 )
 """Bottom first. A module may import its own package and those of lower layers; packages of

@@ -32,6 +32,12 @@ EVAL_TARGET_HELP = (
 CHECKPOINT_HELP = "For a run: its checkpoint at this step, or this checkpoint file."
 
 
+RAY_HELP = (
+    "Run on a Ray cluster: auto (the one this machine joined), HOST:PORT (its head), or "
+    "local (a Ray instance for this command alone). Needs the ray extra."
+)
+
+
 class Backend(StrEnum):
     TORCH = "torch"
     ONNX = "onnx"
@@ -198,6 +204,13 @@ def eval_command(
     record_to: Annotated[
         Path | None, typer.Option("--record-to", help="Where --record writes (.mdrlrec).")
     ] = None,
+    ray: Annotated[str | None, typer.Option("--ray", metavar="ADDRESS", help=RAY_HELP)] = None,
+    workers: Annotated[
+        int,
+        typer.Option(
+            "--workers", min=1, help="With --ray: worker actors sharing the episodes by index."
+        ),
+    ] = 2,
 ) -> None:
     """Run the tree for exactly EPISODES episodes; print mean, std, min and max of score
     and time and the completion rate."""
@@ -205,7 +218,6 @@ def eval_command(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     from mdrlbt.evaluation import EvalSummary, copies_for
-    from mdrlbt.evaluation.report import plot_distributions, summary_json, summary_table
 
     _check_output("eval", plot, "--plot")
     exported = _exported_folder(tree, backend, checkpoint)
@@ -216,12 +228,21 @@ def eval_command(
             f"--backend onnx runs a trained run's brains or an exported folder's, and {path} "
             "is neither",
         )
+    if ray is not None and record:
+        refuse("eval", "--record plays its episodes in this process; leave out --ray")
     recording_out = None
     if record:
         recording_out = record_to or _recording_path(path, seed, stochastic)
         recording_out.parent.mkdir(parents=True, exist_ok=True)
         _check_output("eval", recording_out, "--record-to")
     copies = copies_for(episodes, envs)
+    if ray is not None:
+        scenario, log = _eval_on_ray(
+            ray, workers, path, exported, episodes, seed, envs, stochastic, chosen, backend
+        )
+        summary = EvalSummary.of(log, path, scenario, copies, seed, stochastic)
+        _print_summary(summary, log, as_json, plot)
+        return
     run = _prepare_eval(path, exported, copies, seed, stochastic, chosen, backend)
     progress = Progress(
         "[progress.description]{task.description}",
@@ -252,12 +273,59 @@ def eval_command(
         write_recording(recorder.recording(), recording_out)
         typer.echo(f"recorded {min(record, episodes)} episodes in {recording_out}", err=True)
     summary = EvalSummary.of(log, path, run.scenario, copies, seed, stochastic)
+    _print_summary(summary, log, as_json, plot)
+
+
+def _print_summary(summary: Any, log: Any, as_json: bool, plot: Path | None) -> None:
+    from rich.console import Console
+
+    from mdrlbt.evaluation.report import plot_distributions, summary_json, summary_table
+
     if as_json:
         typer.echo(summary_json(summary))
     else:
         Console().print(summary_table(summary))
     if plot is not None:
         plot_distributions(summary, log, plot)
+
+
+def _eval_on_ray(
+    address: str,
+    workers: int,
+    path: str,
+    exported: bool,
+    episodes: int,
+    seed: int,
+    envs: int,
+    stochastic: bool,
+    checkpoint: Path | None,
+    backend: Backend,
+) -> tuple[str, Any]:
+    """The episodes played in shards by ``workers`` actors of the cluster at ``address``."""
+    from mdrlbt.cluster import ClusterError, connect
+    from mdrlbt.cluster.connection import disconnect
+    from mdrlbt.cluster.sharded_eval import EvalTarget, evaluate_on_ray
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.export.manifest import ExportedFolderError
+    from mdrlbt.rl.errors import CheckpointError
+    from mdrlbt.training.run_dir import RunDirError
+
+    target = EvalTarget(
+        str(Path(path).resolve()), seed, envs, not stochastic,
+        None if checkpoint is None else str(checkpoint.resolve()), backend is Backend.ONNX,
+        exported,
+    )  # fmt: skip
+    try:
+        ray = connect(address, num_cpus=workers)
+        return evaluate_on_ray(ray, target, episodes, workers)
+    except ClusterError as error:
+        refuse("eval", str(error))
+    except DiagnosticError as error:
+        exit_invalid(error.diagnostics)
+    except (CheckpointError, RunDirError, ExportedFolderError) as error:
+        refuse("eval", str(error))
+    finally:
+        disconnect()
 
 
 def render_command(

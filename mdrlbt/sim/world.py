@@ -18,6 +18,7 @@ at any thread count. The episode count is the only random state (``random_state`
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -58,12 +59,24 @@ from mdrlbt.sim.waypoints import Waypoints
 HIDDEN_Z = -50.0
 """Height of hidden objects: far below the floor, out of every ray's plane."""
 MOVE4 = ("forward", "backward", "turn_left", "turn_right")
+SIM_THREADS_VARIABLE = "MDRLBT_SIM_THREADS"
+"""Threads of every world's ``mujoco.batch.Batch`` when set (a cluster task runs one per CPU
+it was given); else ``DEFAULT_SIM_THREADS``. Copies are independent, so results are the same
+at any thread count."""
+DEFAULT_SIM_THREADS = 2
+
+
+def sim_threads() -> int:
+    value = os.environ.get(SIM_THREADS_VARIABLE, "")
+    return int(value) if value.isdigit() and int(value) > 0 else DEFAULT_SIM_THREADS
 
 
 class World:
     """``n_envs`` copies of a scenario; per-copy state lives in ``self.state`` (one row each)."""
 
-    def __init__(self, scenario: str | Path, n_envs: int, seed: int = 0, nthread: int = 2):
+    def __init__(
+        self, scenario: str | Path, n_envs: int, seed: int = 0, nthread: int | None = None
+    ):
         if n_envs < 1:
             raise ValueError(f"n_envs must be at least 1, got {n_envs}")
         self.task = load_task(task_path(scenario))
@@ -71,7 +84,8 @@ class World:
         self.scene = scene = build_scene(self.task)
         self.rules = rules = TaskRules.from_config(config)
         self.n_envs = n_envs
-        self.batch = mujoco.batch.Batch(scene.model, n_envs, nthread)
+        threads = sim_threads() if nthread is None else nthread
+        self.batch = mujoco.batch.Batch(scene.model, n_envs, threads)
         self._qpos = self.batch.bind("qpos")
         self._qvel = self.batch.bind("qvel")
         self._ctrl = self.batch.bind("ctrl")

@@ -1,4 +1,4 @@
-"""Each logic command runs without loading torch, mujoco, gymnasium or onnx (they take
+"""Each logic command runs without loading torch, mujoco, gymnasium, onnx or ray (they take
 seconds to import): every command runs in a fresh interpreter that reports what it
 imported."""
 
@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "trees" / "examples"
-HEAVY = ("torch", "mujoco", "gymnasium", "onnx", "onnxruntime")
+HEAVY = ("torch", "mujoco", "gymnasium", "onnx", "onnxruntime", "ray")
 RUN_AND_REPORT = (
     "import sys\n"
     "from mdrlbt import cli\n"
