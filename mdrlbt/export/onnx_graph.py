@@ -238,12 +238,35 @@ def build_model(
     return model
 
 
-def with_outputs(model: object, names: list[str]) -> object:
-    """A copy of ``model`` that also outputs the intermediate values ``names`` (float)."""
-    from onnx import TensorProto, helper
+def _varint(value: int) -> bytes:
+    out = bytearray()
+    while True:
+        low, value = value & 0x7F, value >> 7
+        out.append(low | (0x80 if value else 0))
+        if not value:
+            return bytes(out)
 
-    extended = type(model)()
-    extended.CopyFrom(model)
-    for name in names:
-        extended.graph.output.append(helper.make_tensor_value_info(name, TensorProto.FLOAT, None))
-    return extended
+
+def _field(number: int, payload: bytes) -> bytes:
+    """One length-delimited protobuf field (wire type 2)."""
+    return _varint(number << 3 | 2) + _varint(len(payload)) + payload
+
+
+_MODEL_GRAPH, _GRAPH_OUTPUT = 7, 12
+"""``ModelProto.graph`` and ``GraphProto.output`` (onnx.proto)."""
+_VALUE_NAME, _VALUE_TYPE, _TYPE_TENSOR = 1, 2, 1
+_FLOAT_ELEM_TYPE = b"\x08\x01"
+"""``TypeProto.Tensor.elem_type = FLOAT`` (field 1, varint 1)."""
+
+
+def with_outputs(model: bytes, names: list[str]) -> bytes:
+    """The serialized ``model`` that also outputs the intermediate values ``names`` (float,
+    of any shape), without the onnx package: protobuf merges a message field that appears
+    twice, so a second ``graph`` field holding only the new outputs appends them to the
+    graph's outputs."""
+    value_type = _field(_TYPE_TENSOR, _FLOAT_ELEM_TYPE)
+    outputs = b"".join(
+        _field(_GRAPH_OUTPUT, _field(_VALUE_NAME, name.encode()) + _field(_VALUE_TYPE, value_type))
+        for name in names
+    )
+    return model + _field(_MODEL_GRAPH, outputs)

@@ -29,41 +29,43 @@ from mdrlbt.rl.transitions import Decision
 
 
 class OnnxPolicy:
+    """``model``: an exported brain's file, or its serialized bytes."""
+
     def __init__(self, model: bytes | str | Path) -> None:
-        import onnx
         import onnxruntime
 
-        proto = (
-            onnx.load_model_from_string(model)
-            if isinstance(model, bytes)
-            else onnx.load(str(model))
-        )
-        meta = {entry.key: entry.value for entry in proto.metadata_props}
-        self.head = Head(meta[names.HEAD_KEY])
-        self.discrete = self.head is Head.CATEGORICAL
-        inputs = {value.name: value for value in proto.graph.input}
-        self.obs_size = inputs[names.OBSERVATIONS].type.tensor_type.shape.dim[1].dim_value
-        if self.discrete:
-            self.action_size = inputs[names.ACTION_MASKS].type.tensor_type.shape.dim[1].dim_value
-            self._greedy = [names.DETERMINISTIC_DISCRETE, names.ACTION_LOG_PROBABILITIES]
-            self._sampling = [names.ACTION_LOG_PROBABILITIES]
-            self._own_sample = names.DISCRETE_ACTIONS
-        else:
-            outputs = {value.name: value for value in proto.graph.output}
-            shape = outputs[names.DETERMINISTIC_CONTINUOUS].type.tensor_type.shape
-            self.action_size = shape.dim[1].dim_value
-            self._greedy = [names.DETERMINISTIC_CONTINUOUS, names.ACTION_MEAN, names.ACTION_LOG_STD]
-            self._sampling = [names.ACTION_MEAN, names.ACTION_LOG_STD]
-            self._own_sample = names.CONTINUOUS_ACTIONS
-        extra = self._sampling  # the intermediate values, made outputs of this session
+        serialized = model if isinstance(model, bytes) else Path(model).read_bytes()
         options = onnxruntime.SessionOptions()
         options.intra_op_num_threads = 1
         options.inter_op_num_threads = 1
         # no thread may spin waiting for the next run: MuJoCo's threads step the world then
         options.add_session_config_entry("session.intra_op.allow_spinning", "0")
         options.add_session_config_entry("session.inter_op.allow_spinning", "0")
+        # the file as it is tells its head and sizes; the session that acts also outputs the
+        # intermediate values sampling needs, which depend on the head
+        probe = onnxruntime.InferenceSession(
+            serialized, options, providers=["CPUExecutionProvider"]
+        )
+        head = probe.get_modelmeta().custom_metadata_map.get(names.HEAD_KEY)
+        if head is None:
+            raise ValueError(f"its metadata has no {names.HEAD_KEY!r} entry")
+        self.head = Head(head)
+        self.discrete = self.head is Head.CATEGORICAL
+        inputs = {value.name: value.shape for value in probe.get_inputs()}
+        outputs = {value.name: value.shape for value in probe.get_outputs()}
+        self.obs_size = int(inputs[names.OBSERVATIONS][1])
+        if self.discrete:
+            self.action_size = int(inputs[names.ACTION_MASKS][1])
+            self._greedy = [names.DETERMINISTIC_DISCRETE, names.ACTION_LOG_PROBABILITIES]
+            self._sampling = [names.ACTION_LOG_PROBABILITIES]
+            self._own_sample = names.DISCRETE_ACTIONS
+        else:
+            self.action_size = int(outputs[names.DETERMINISTIC_CONTINUOUS][1])
+            self._greedy = [names.DETERMINISTIC_CONTINUOUS, names.ACTION_MEAN, names.ACTION_LOG_STD]
+            self._sampling = [names.ACTION_MEAN, names.ACTION_LOG_STD]
+            self._own_sample = names.CONTINUOUS_ACTIONS
         self.session = onnxruntime.InferenceSession(
-            names.with_outputs(proto, extra).SerializeToString(),
+            names.with_outputs(serialized, self._sampling),
             options,
             providers=["CPUExecutionProvider"],
         )

@@ -82,9 +82,7 @@ def test_onnxruntime_acts_as_the_trained_learner(run: str, brain: str, exported,
         onnx_actions = policy.act(obs, mask, deterministic=True).actions
         assert np.array_equal(onnx_actions, torch_actions)
         session = ort.InferenceSession(
-            onnx_graph.with_outputs(
-                onnx.load(str(path)), [onnx_graph.ACTION_PROBABILITIES]
-            ).SerializeToString(),
+            onnx_graph.with_outputs(path.read_bytes(), [onnx_graph.ACTION_PROBABILITIES]),
             providers=["CPUExecutionProvider"],
         )
         feed = {"obs_0": obs, "action_masks": mask.astype(np.float32)}
@@ -97,6 +95,22 @@ def test_onnxruntime_acts_as_the_trained_learner(run: str, brain: str, exported,
         onnx_actions = policy.act(obs, None, deterministic=True).actions
         assert np.abs(np.clip(onnx_actions, -1, 1) - np.clip(torch_actions, -1, 1)).max() <= 1e-5
         assert len(onnx_actions) == len(obs) == 10_000
+
+
+def test_outputs_are_added_to_the_serialized_model_as_onnx_adds_them(exported) -> None:
+    model = onnx.load(str(exported["out"]["discrete"] / "planner.onnx"))
+    added = [onnx_graph.ACTION_LOG_PROBABILITIES, onnx_graph.MASKED_LOGITS]
+    expected = onnx.ModelProto()
+    expected.CopyFrom(model)
+    for name in added:
+        expected.graph.output.append(
+            onnx.helper.make_tensor_value_info(name, onnx.TensorProto.FLOAT, None)
+        )
+    extended = onnx.load_model_from_string(
+        onnx_graph.with_outputs(model.SerializeToString(), added)
+    )
+    assert extended == expected
+    assert [value.name for value in extended.graph.output][-2:] == added
 
 
 @pytest.mark.parametrize(("run", "brain"), BRAINS, ids=lambda v: v)

@@ -1,6 +1,7 @@
 """``mdrlbt eval FOLDER --backend onnx`` on a folder ``mdrlbt export`` wrote: the brains act
 from their ``.onnx`` files in the run path's episode loop, torch is never imported, and the
-episodes are those the torch backend plays on the run itself.
+episodes are those the torch backend plays on the run itself. Nor is the onnx package: the
+files are read and run by onnxruntime alone.
 
 Each check runs in a fresh interpreter: the test process has torch loaded already."""
 
@@ -27,7 +28,8 @@ PLAY = """
 import json, sys
 from mdrlbt.export.onnx_backend import prepare_exported
 log = prepare_exported(sys.argv[1], 16, 4, deterministic=sys.argv[2] == "greedy").loop.run(48)
-print(json.dumps({"torch": "torch" in sys.modules, "scores": log.scores.tolist(),
+print(json.dumps({"torch": "torch" in sys.modules, "onnx": "onnx" in sys.modules,
+                  "scores": log.scores.tolist(),
                   "times": log.times.tolist()}))
 """
 COMMAND = """
@@ -59,6 +61,7 @@ def test_an_exported_folder_plays_the_torch_episodes_without_torch(
     assert done.returncode == 0, done.stderr
     played = json.loads(done.stdout.splitlines()[-1])
     assert played["torch"] is False
+    assert played["onnx"] is False  # reading and running the files takes onnxruntime alone
     torch_log = prepare(str(exported["runs"][run]), 16, 4, mode == "greedy").loop.run(48)
     assert played["scores"] == torch_log.scores.tolist()
     assert played["times"] == torch_log.times.tolist()
@@ -124,7 +127,22 @@ def test_a_brain_file_that_does_not_fit_its_brain_is_refused(exported, tmp_path:
 def test_a_damaged_brain_file_is_refused(exported, tmp_path: Path) -> None:
     message = _eval_copy(exported, tmp_path, lambda f: (f / "planner.onnx").write_bytes(b"x"))
     assert message.startswith(
-        "mdrlbt eval: FOLDER/planner.onnx: not a brain mdrlbt export wrote (DecodeError: "
+        "mdrlbt eval: FOLDER/planner.onnx: not a brain mdrlbt export wrote (InvalidProtobuf: "
+    )
+
+
+def test_an_onnx_file_of_another_tool_is_refused(exported, tmp_path: Path) -> None:
+    import onnx
+
+    def strip_metadata(folder: Path) -> None:
+        model = onnx.load(str(folder / "planner.onnx"))
+        del model.metadata_props[:]
+        onnx.save(model, str(folder / "planner.onnx"))
+
+    message = _eval_copy(exported, tmp_path, strip_metadata)
+    assert message == (
+        "mdrlbt eval: FOLDER/planner.onnx: not a brain mdrlbt export wrote (ValueError: its "
+        "metadata has no 'mdrlbt.head' entry)\n"
     )
 
 
