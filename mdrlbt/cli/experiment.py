@@ -9,8 +9,9 @@ finished (exit 130), and the same command resumes, inside the (row, seed) it sto
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -43,6 +44,22 @@ def experiment_command(
     out: Annotated[
         Path, typer.Option("--out", help="Folder for runs, results, tables and figures.")
     ] = Path("runs/table1"),
+    ray: Annotated[
+        str | None,
+        typer.Option(
+            "--ray",
+            metavar="ADDRESS",
+            help="Run every (row, seed) as a task of a Ray cluster: auto (the one this "
+            "machine joined), HOST:PORT (its head), or local (a Ray instance for this command "
+            "alone). The nodes must share --out and the table's folder. Needs the ray extra.",
+        ),
+    ] = None,
+    cpus_per_unit: Annotated[
+        int,
+        typer.Option(
+            "--cpus-per-unit", min=1, help="With --ray: CPUs (MuJoCo threads) of each task."
+        ),
+    ] = 1,
 ) -> None:
     """Train every row that learns with each of its seeds, evaluate every row greedy and
     stochastic on the same placements, print and write the table beside the paper's values
@@ -69,9 +86,14 @@ def experiment_command(
     try:
         loaded = load_table(table)
         options = RunOptions(out, budget_scale, episodes, tuple(only or ()))
-        outcomes = run_experiment(
-            loaded, options, lambda line: errors.print(line, markup=False, highlight=False)
-        )
+
+        def report(line: str) -> None:
+            errors.print(line, markup=False, highlight=False)
+
+        if ray is None:
+            outcomes = run_experiment(loaded, options, report)
+        else:
+            outcomes = _on_ray(ray, loaded, options, report, cpus_per_unit)
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     except (ExperimentInterrupted, KeyboardInterrupt) as error:
@@ -89,6 +111,22 @@ def experiment_command(
             message = f"{outcome.row} seed {outcome.seed}: {outcome.status}: {outcome.message}"
             typer.echo(message, err=True)
         raise typer.Exit(exit_codes.FAILED)
+
+
+def _on_ray(
+    address: str, loaded: Any, options: Any, report: Callable[[str], None], cpus_per_unit: int
+) -> list[Any]:
+    from mdrlbt.cluster import ClusterError, connect
+    from mdrlbt.cluster.connection import disconnect
+    from mdrlbt.cluster.experiment_tasks import run_experiment_on_ray
+
+    try:
+        ray = connect(address)
+        return run_experiment_on_ray(ray, loaded, options, report, cpus_per_unit)
+    except ClusterError as error:
+        refuse("experiment", str(error))
+    finally:
+        disconnect()
 
 
 def register(app: typer.Typer) -> None:

@@ -1,6 +1,8 @@
 """Run a table: train every row that learns, evaluate every row, keep what is finished.
 
-Rows run in dependency order (``plan.run_order``), each seed of a row in turn (a ``Unit``):
+Rows run in dependency order (``plan.run_order``), each seed of a row in turn (a ``Unit``;
+``mdrlbt.cluster`` runs the units as tasks of a Ray cluster instead, through ``plan_units``
+and ``attempt``):
 
 1. a stored result whose config equals the unit's (``plan.unit_config``) is kept as it is;
 2. a row that learns trains the unit in ``OUT/runs/ROW/seed_S`` with ``mdrlbt.training.train``:
@@ -66,58 +68,98 @@ def run_dir_of(out: Path, row: str, seed: int) -> Path:
     return out / RUNS_DIR / row / f"seed_{seed}"
 
 
+@dataclass(frozen=True)
+class PlannedUnit:
+    """A unit in run order, with its config and whether its stored result is current."""
+
+    unit: Unit
+    config: dict
+    kept: bool
+
+
+@dataclass(frozen=True)
+class FinishedUnit:
+    """What a unit computed, for ``results.write_result``."""
+
+    result: UnitResult
+    episodes: Episodes
+
+
+def plan_units(loaded: LoadedTable, options: RunOptions) -> list[PlannedUnit]:
+    """The units of the rows ``options`` select, in run order (``plan.run_order``)."""
+    rows = run_order(loaded, options.only)
+    check_episodes(loaded, rows, options.episodes or loaded.table.defaults.episodes)
+    configs: dict[tuple[str, int], dict] = {}
+    planned: list[PlannedUnit] = []
+    for row in rows:
+        for unit in units_of(loaded, row):
+            config = unit_config(loaded, unit, options, configs)
+            configs[unit.key] = config
+            stored = read_result(options.out, row.id, unit.seed)
+            current = stored is not None and stored.config == config
+            planned.append(PlannedUnit(unit, config, current))
+    return planned
+
+
 def run_experiment(
     loaded: LoadedTable, options: RunOptions, report: Report = print
 ) -> list[RowOutcome]:
     """Run the rows ``options`` select; returns what happened to each unit, in run order."""
-    rows = run_order(loaded, options.only)
-    check_episodes(loaded, rows, options.episodes or loaded.table.defaults.episodes)
-    configs: dict[tuple[str, int], dict] = {}
     failed: set[str] = set()
     outcomes: list[RowOutcome] = []
-    for row in rows:
-        blocked = [name for name in row.dependencies() if name in failed]
-        for unit in units_of(loaded, row):
-            if blocked:
-                failed.add(row.id)
-                outcomes.append(
-                    RowOutcome(row.id, unit.seed, "skipped", f"needs {', '.join(blocked)}")
-                )
-                report(f"{unit.name}: skipped (needs {', '.join(blocked)})")
-                continue
-            config = unit_config(loaded, unit, options, configs)
-            configs[unit.key] = config
-            stored = read_result(options.out, row.id, unit.seed)
-            if stored is not None and stored.config == config:
-                outcomes.append(RowOutcome(row.id, unit.seed, "kept"))
-                report(f"{unit.name}: finished earlier, kept")
-                continue
-            outcomes.append(_attempt(loaded, unit, config, options.out, report))
-            if outcomes[-1].status == "failed":
-                failed.add(row.id)
+    for planned in plan_units(loaded, options):
+        unit = planned.unit
+        blocked = [name for name in unit.row.dependencies() if name in failed]
+        if blocked:
+            failed.add(unit.row.id)
+            outcomes.append(skipped(unit, blocked, report))
+            continue
+        if planned.kept:
+            outcomes.append(kept(unit, report))
+            continue
+        outcome, finished = attempt(loaded, unit, planned.config, options.out, report)
+        if finished is not None:
+            write_result(options.out, finished.result, finished.episodes)
+        outcomes.append(outcome)
+        if outcome.status == "failed":
+            failed.add(unit.row.id)
     return outcomes
 
 
-def _attempt(
+def skipped(unit: Unit, blocked: list[str], report: Report) -> RowOutcome:
+    report(f"{unit.name}: skipped (needs {', '.join(blocked)})")
+    return RowOutcome(unit.row.id, unit.seed, "skipped", f"needs {', '.join(blocked)}")
+
+
+def kept(unit: Unit, report: Report) -> RowOutcome:
+    report(f"{unit.name}: finished earlier, kept")
+    return RowOutcome(unit.row.id, unit.seed, "kept")
+
+
+def attempt(
     loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report
-) -> RowOutcome:
+) -> tuple[RowOutcome, FinishedUnit | None]:
+    """Train (or resume) and evaluate one unit; its outcome, and its result unless it
+    failed. ``ExperimentInterrupted`` goes through."""
     row, seed = unit.row.id, unit.seed
     try:
-        _run_unit(loaded, unit, config, out, report)
+        finished = _run_unit(loaded, unit, config, out, report)
     except ExperimentInterrupted:
         raise
     except DiagnosticError as error:
         for diagnostic in error.diagnostics:
             report(f"{unit.name}: {diagnostic}")
-        return RowOutcome(row, seed, "failed", str(error.diagnostics[0]))
+        return RowOutcome(row, seed, "failed", str(error.diagnostics[0])), None
     except Exception as error:  # one unit's failure must not lose the rows after it
         message = f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
         report(f"{unit.name}: failed: {message}")
-        return RowOutcome(row, seed, "failed", message)
-    return RowOutcome(row, seed, "done")
+        return RowOutcome(row, seed, "failed", message), None
+    return RowOutcome(row, seed, "done"), finished
 
 
-def _run_unit(loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report) -> None:
+def _run_unit(
+    loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: Report
+) -> FinishedUnit:
     from mdrlbt.evaluation import evaluate
 
     row = unit.row
@@ -148,7 +190,7 @@ def _run_unit(loaded: LoadedTable, unit: Unit, config: dict, out: Path, report: 
         row.id, unit.seed, config, summaries["greedy"], summaries.get("stochastic"),
         trained, train_seconds, eval_seconds, relative,
     )  # fmt: skip
-    write_result(out, result, Episodes(scores, times))
+    return FinishedUnit(result, Episodes(scores, times))
 
 
 def _checkpoint_steps(run_dir: Path) -> int | None:

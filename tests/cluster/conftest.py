@@ -30,6 +30,21 @@ class RayHead:
     address: str
     env: dict[str, str]
     """The environment a driver needs to join it (its HOME holds the token)."""
+    session: int
+    """The session id of the head and every process it started (its workers too)."""
+
+    def workers_running(self, function: str) -> list[int]:
+        """Process ids of the head's workers running ``function`` (Ray titles them
+        ``ray::FUNCTION``)."""
+        found = []
+        for pid in _session_members(self.session):
+            try:
+                command = Path(f"/proc/{pid}/cmdline").read_bytes()
+            except OSError:
+                continue
+            if command.startswith(f"ray::{function}".encode()):
+                found.append(pid)
+        return found
 
 
 def _free_port() -> int:
@@ -94,7 +109,7 @@ def ray_head(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RayHead]:
     )
     try:
         _wait_for_port(port, head)
-        yield RayHead(f"127.0.0.1:{port}", env)
+        yield RayHead(f"127.0.0.1:{port}", env, head.pid)
     finally:
         for sig, wait in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 5.0)):
             members = _session_members(head.pid)

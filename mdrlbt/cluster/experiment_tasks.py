@@ -1,0 +1,152 @@
+"""``mdrlbt experiment --ray``: every (row, seed) unit of a table as one task of a Ray cluster.
+
+The driver plans the units as a local run does (``runner.plan_units``: the same configs, the
+same finished results kept) and submits a unit once every unit of the rows it depends on is
+done (``init_from`` and ``after``), so Option_pre waits for BT_ppo's runs. A task trains and
+evaluates its unit with the local run's own ``runner.attempt`` (its run directory in the
+table's folder, checkpoints as they are written) and returns the result; the driver writes
+it (``results.write_result``), so the table, figures and per-row folders are those of a
+local run. A unit whose row depends on a failed one is skipped, as locally.
+
+A task asks for the CPUs it uses and runs MuJoCo on that many threads; torch runs on one
+(``rl.threads``: one thread keeps a seed's run bit for bit the same, as the local run's).
+A task whose worker dies is retried by Ray; the retry finds the unit's run directory and
+resumes it from its latest checkpoint, as a local run started again does.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from mdrlbt.experiment.plan import RunOptions
+from mdrlbt.experiment.runner import (
+    FinishedUnit,
+    PlannedUnit,
+    RowOutcome,
+    attempt,
+    kept,
+    plan_units,
+    skipped,
+)
+from mdrlbt.experiment.table_loader import LoadedTable
+
+TASK_RETRIES = 3
+"""Times Ray runs a unit again after its worker died (each time from its last checkpoint)."""
+
+
+def run_unit(
+    loaded: LoadedTable, planned: PlannedUnit, options: RunOptions, cpus: int
+) -> tuple[RowOutcome, FinishedUnit | None]:
+    """One unit, on a worker: its progress lines go to the worker's stderr (Ray shows them
+    on the driver's)."""
+    from mdrlbt.sim.world import SIM_THREADS_VARIABLE
+
+    os.environ[SIM_THREADS_VARIABLE] = str(cpus)
+    from mdrlbt.rl.threads import limit_blas_threads, pin_torch_threads
+
+    limit_blas_threads()
+    pin_torch_threads()
+
+    def report(line: str) -> None:
+        print(line, file=sys.stderr, flush=True)
+
+    return attempt(loaded, planned.unit, planned.config, options.out, report)
+
+
+def run_experiment_on_ray(
+    ray: Any,
+    loaded: LoadedTable,
+    options: RunOptions,
+    report: Callable[[str], None],
+    cpus_per_unit: int = 1,
+) -> list[RowOutcome]:
+    """Run the rows ``options`` select as tasks; what happened to each unit, in run order."""
+    from dataclasses import replace
+
+    from mdrlbt.experiment.results import write_result
+
+    # the workers' current folder is not the driver's
+    loaded = replace(loaded, path=loaded.path.resolve())
+    options = replace(options, out=options.out.resolve())
+    planned = plan_units(loaded, options)
+    task = ray.remote(num_cpus=cpus_per_unit, max_retries=TASK_RETRIES)(run_unit)
+    outcomes: dict[tuple[str, int], RowOutcome] = {}
+    units_of_row: dict[str, list[tuple[str, int]]] = {}
+    for unit in planned:
+        units_of_row.setdefault(unit.unit.row.id, []).append(unit.unit.key)
+    waiting = list(planned)
+    running: dict[Any, PlannedUnit] = {}
+    loaded_ref, options_ref = ray.put(loaded), ray.put(options)
+    try:
+        while waiting or running:
+            waiting, ready_units = _settle(waiting, outcomes, units_of_row, report)
+            for unit in ready_units:
+                running[task.remote(loaded_ref, unit, options_ref, cpus_per_unit)] = unit
+            if not running:
+                if waiting:  # run_order puts every dependency first: cannot happen
+                    raise RuntimeError(f"units wait on nothing: {[u.unit.name for u in waiting]}")
+                continue
+            ready, _ = ray.wait(list(running), num_returns=1)
+            unit = running.pop(ready[0])
+            outcome, finished = _result_of(ray, ready[0], unit)
+            if finished is not None:
+                write_result(options.out, finished.result, finished.episodes)
+            outcomes[unit.unit.key] = outcome
+            report(f"{unit.unit.name}: {outcome.status}{_suffix(outcome)}")
+    except KeyboardInterrupt:
+        for ref in running:
+            ray.cancel(ref)  # the trainings write a checkpoint and stop
+        raise
+    return [outcomes[unit.unit.key] for unit in planned]
+
+
+def _settle(
+    waiting: list[PlannedUnit],
+    outcomes: dict[tuple[str, int], RowOutcome],
+    units_of_row: dict[str, list[tuple[str, int]]],
+    report: Callable[[str], None],
+) -> tuple[list[PlannedUnit], list[PlannedUnit]]:
+    """Settle the waiting units that can be: kept and skipped ones get their outcome; returns
+    those still waiting and those ready to run."""
+    still: list[PlannedUnit] = []
+    ready: list[PlannedUnit] = []
+    for unit in waiting:
+        dependencies = unit.unit.row.dependencies()
+        settled = [outcomes.get(key) for name in dependencies for key in units_of_row[name]]
+        blocked = [
+            name
+            for name in dependencies
+            if any(
+                outcomes.get(key) is not None and outcomes[key].status in ("failed", "skipped")
+                for key in units_of_row[name]
+            )
+        ]
+        if blocked and all(outcome is not None for outcome in settled):
+            outcomes[unit.unit.key] = skipped(unit.unit, blocked, report)
+        elif any(outcome is None for outcome in settled):
+            still.append(unit)
+        elif unit.kept:
+            outcomes[unit.unit.key] = kept(unit.unit, report)
+        else:
+            ready.append(unit)
+    return still, ready
+
+
+def _result_of(ray: Any, ref: Any, unit: PlannedUnit) -> tuple[RowOutcome, FinishedUnit | None]:
+    """The task's outcome; a task that could not finish (its worker lost more often than it
+    is retried, or an interruption) is a failed unit."""
+    from ray.exceptions import RayError
+
+    try:
+        return ray.get(ref)
+    except RayError as error:
+        cause = getattr(error, "cause", None) or error
+        first = (str(cause).strip().splitlines() or [type(cause).__name__])[0]
+        return RowOutcome(unit.unit.row.id, unit.unit.seed, "failed", first), None
+
+
+def _suffix(outcome: RowOutcome) -> str:
+    return f": {outcome.message}" if outcome.message else ""
