@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from importlib.metadata import entry_points
 
+from mdrlbt.bt.builtin_types import register_builtins
 from mdrlbt.bt.registry import ENTRY_POINT_GROUP, Registry, shared_registry
 from mdrlbt.learning.node_types import LEARNING_TYPES
 from mdrlbt.sim.node_types import SCENARIO_NODE_TYPES
@@ -25,6 +26,7 @@ def default_registry() -> Registry:
     registry = shared_registry()
     if not _gathered:
         _gathered = True
+        register_builtins(registry)
         for node_type in LEARNING_TYPES:
             registry.add(node_type, replace=True)
         for node_type in SCENARIO_NODE_TYPES:

@@ -1,6 +1,7 @@
 """The project's layers, checked from its source with ``ast``: every module imports only its
-own package and the packages of lower layers, and packages import each other in no cycle
-(imports under ``if TYPE_CHECKING:`` are left out of the cycle check only).
+own package and the packages of lower layers, and neither packages nor modules import each
+other in a cycle (imports under ``if TYPE_CHECKING:`` are left out of the cycle checks only;
+imports inside functions count).
 
 An import is an ``import``/``from`` statement anywhere in a module (inside functions too) or
 a string naming a module of a package (``importlib.import_module("mdrlbt.cli")``, a lazy
@@ -100,9 +101,8 @@ def _imported_names(node: ast.AST, module: str, is_package: bool) -> list[str]:
         if node.level:
             anchor = module.split(".")[: len(module.split(".")) - node.level + is_package]
             base = ".".join([*anchor, base] if base else anchor)
-        if base == "mdrlbt":  # from mdrlbt import cli
-            return [f"mdrlbt.{alias.name}" for alias in node.names]
-        return [base]
+        # each name as base.name: a module (from mdrlbt.bt import node) or a name in one
+        return [f"{base}.{alias.name}" for alias in node.names if alias.name != "*"] or [base]
     is_text = isinstance(node, ast.Constant) and isinstance(node.value, str)
     if is_text and MODULE_PATH.fullmatch(node.value) and package_of(node.value) in LAYER_OF:
         return [node.value]
@@ -184,6 +184,25 @@ def _cycle(graph: dict[str, set[str]]) -> list[str]:
     return []
 
 
+def module_imported(name: str, modules: set[str]) -> str | None:
+    """The module an imported name lives in: ``mdrlbt.bt.node.TreeNode`` -> ``mdrlbt.bt.node``."""
+    while name and name not in modules:
+        name = name.rpartition(".")[0]
+    return name or None
+
+
+def test_modules_import_each_other_in_no_cycle() -> None:
+    """A cycle of modules works only while each import in it happens late enough; an import
+    inside a function is part of the cycle too (it runs on the first call)."""
+    modules = {module_name(path) for path in PACKAGE.rglob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for found in all_imports():
+        target = module_imported(found.imported, modules)
+        if target and target != found.importer and not found.type_checking:
+            graph.setdefault(found.importer, set()).add(target)
+    assert _cycle(graph) == []
+
+
 def test_packages_import_each_other_in_no_cycle() -> None:
     graph: dict[str, set[str]] = {}
     for found in all_imports():
@@ -221,7 +240,12 @@ def test_an_import_is_seen_in_code_and_in_strings_but_not_in_docstrings() -> Non
     found = [(each.imported, each.type_checking) for each in imports_in(source, "mdrlbt.bt.x")]
     assert found == [
         ("mdrlbt.dsl.model", False),
-        ("mdrlbt.compiler", True),
+        ("mdrlbt.compiler.Blueprint", True),
         ("mdrlbt.learning.node_types", False),
         ("mdrlbt.cli", False),
     ]
+    modules = {"mdrlbt", "mdrlbt.compiler", "mdrlbt.compiler.blueprint"}
+    assert module_imported("mdrlbt.compiler.Blueprint", modules) == "mdrlbt.compiler"
+    assert module_imported("mdrlbt.compiler.blueprint.Blueprint", modules) == (
+        "mdrlbt.compiler.blueprint"
+    )

@@ -4,11 +4,12 @@ Declaring a node type imports nothing heavy, so ``validate`` and ``show`` stay f
 type is a name and ports, and the code that runs it (torch, mujoco) may load only when a
 tree is built, through a zero-argument ``factory``.
 
-This module holds the registry every tree is compiled against (``shared_registry()``),
-starting with BehaviorTree.CPP's built-in kinds. Custom nodes join it with the
-``register_node`` decorator, or from another package through the ``mdrlbt.nodes``
-entry-point group (an entry point names a module; importing it registers); the layers above
-the runtime add their own kinds to it in one place, their node-kinds module.
+This module holds the registry every tree is compiled against (``shared_registry()``).
+Custom nodes join it with the ``register_node`` decorator, or from another package through
+the ``mdrlbt.nodes`` entry-point group (an entry point names a module; importing it
+registers); BehaviorTree.CPP's built-in kinds (``builtin_types``, which imports the node
+classes and so this module) and the layers above the runtime add theirs to it in one
+place, ``mdrlbt.node_kinds``.
 """
 
 from __future__ import annotations
@@ -128,17 +129,11 @@ class Registry:
 
 
 _SHARED = Registry()
-_builtins_added = False
 
 
 def shared_registry() -> Registry:
-    """The registry ``register_node`` adds to, with BehaviorTree.CPP's built-in kinds."""
-    global _builtins_added
-    if not _builtins_added:
-        _builtins_added = True
-        from mdrlbt.bt.builtin_types import register_builtins
-
-        register_builtins(_SHARED)
+    """The registry ``register_node`` adds to (``mdrlbt.node_kinds.default_registry`` is
+    the same one with every kind gathered)."""
     return _SHARED
 
 
