@@ -1,6 +1,8 @@
 """A non-editable install works outside the checkout: the wheel built from the checkout is
 installed into a fresh virtual environment, and its ``mdrlbt`` finds the built-in scenarios
-and trees as package data from a folder that holds none of them.
+and trees as package data from a folder that holds none of them: ``validate``, ``eval``,
+``train`` and ``experiment`` (a table of its own naming built-in trees, and the built-in
+Table 1 by name).
 
 The wheel is built and installed once for the module (about a minute and a half, most of
 it installing torch from pip's cache without compiling its bytecode)."""
@@ -120,6 +122,37 @@ def test_train_finds_the_default_tree(installed: Installed) -> None:
     config = json.loads((installed.work / "runs/default/config.json").read_text("utf-8"))
     assert config["scenario"] == "fire_rescue_1"
     assert list((installed.work / "runs/default/checkpoints").glob("step_*.pt"))
+
+
+TINY_TABLE = """\
+mdrlbt_experiment: 1
+name: tiny
+defaults: {episodes: 8, seeds: [0], eval_seed: 1, n_envs: 2, eval_envs: 8}
+rows:
+  - {id: bt, experiment: 1, model: BT, tree: trees/exp1_bt.yaml}
+  - {id: bt_ppo, experiment: 1, model: BT_ppo, tree: exp1_bt_ppo, steps: 256}
+"""
+
+
+def test_experiment_finds_the_builtin_trees_and_tables(installed: Installed) -> None:
+    from mdrlbt.evaluation import evaluate
+
+    (installed.work / "tiny.yaml").write_text(TINY_TABLE, encoding="utf-8")
+    installed.run("experiment", "tiny.yaml", "--out", "runs/tiny")
+    rows = json.loads((installed.work / "runs/tiny/tiny.json").read_text("utf-8"))["rows"]
+    assert [(row["row"], row["seeds_done"], row["trained_steps"]) for row in rows] == [
+        ("bt", 1, 0),
+        ("bt_ppo", 1, 256),
+    ]
+    result = json.loads((installed.work / "runs/tiny/results/bt/seed_0.json").read_text("utf-8"))
+    assert "/site-packages/mdrlbt/_data/trees/exp1_bt.yaml" in result["greedy"]["tree"]
+    here, _ = evaluate(str(CHECKOUT / "trees" / "exp1_bt.yaml"), 8, seed=1, envs=8)
+    assert rows[0]["score_greedy"] == here.score_mean
+    installed.run("experiment", "experiments/table1.yaml", "--only", "exp1_bt", "--episodes", "8")
+    table = json.loads((installed.work / "runs/table1/table1.json").read_text("utf-8"))
+    assert [(row["row"], row["score_greedy"]) for row in table["rows"]] == [
+        ("exp1_bt", rows[0]["score_greedy"])
+    ]
 
 
 def test_scenarios_lists_and_init_copies_the_package_data(installed: Installed) -> None:

@@ -45,7 +45,7 @@ class Row(Strict):
     model: str
     """The model's name in the paper's Table 1 (``BT_ppo``, ``Option_sac``...)."""
     tree: str
-    """The tree file, relative to the table file."""
+    """The tree file, relative to the table file, or a built-in tree's name."""
     steps: Annotated[int, Field(ge=0)] = 0
     """Training budget in control steps summed over copies (times ``--budget-scale``);
     rows whose tree has no learning node are not trained."""

@@ -162,7 +162,8 @@ def tree_problems(loaded: LoadedTable) -> Iterator[Diagnostic]:
             yield Diagnostic(
                 loaded.pos(("rows", index, "tree")),
                 f"tree: no such file {row.tree!r}",
-                f"paths are relative to the table file's folder ({_folder(loaded.path)})",
+                f"paths are relative to the table file's folder ({_folder(loaded.path)}), "
+                "or name a built-in tree: mdrlbt scenarios lists them",
                 "table-tree",
             )
             continue

@@ -21,6 +21,7 @@ from mdrlbt.dsl.diagnostics import DiagnosticError, SourcePos
 from mdrlbt.dsl.settings_loader import Loc, YamlFileKind, by_place, load_settings_file, position_of
 from mdrlbt.experiment.table import Claim, Defaults, ExperimentTable, PaperValues, Row
 from mdrlbt.experiment.table_checks import check_references
+from mdrlbt.package_data import builtin_path
 
 SECTION_MODELS: dict[str, type[BaseModel]] = {
     "defaults": Defaults,
@@ -41,7 +42,14 @@ class LoadedTable:
         return position_of(self.tree, loc, str(self.path), key=key)
 
     def tree_path(self, row: Row) -> Path:
-        return (self.path.parent / row.tree).resolve()
+        """The row's tree file, relative to the table file; when there is no such file, the
+        built-in tree it names (``trees/exp1_bt.yaml``, ``exp1_bt``), as a command's tree
+        argument does (``package_data.builtin_path``)."""
+        beside = (self.path.parent / row.tree).resolve()
+        if beside.exists():
+            return beside
+        builtin = builtin_path(row.tree)
+        return builtin.resolve() if builtin is not None else beside
 
 
 def _valid_keys(loc: Loc) -> list[str]:

@@ -60,7 +60,7 @@ BAD_TABLES = [
      "'init_from:')"),
     (GOOD.replace("tree: bt.yaml", "tree: nope.yaml"),
      "4:45: error: tree: no such file 'nope.yaml' (paths are relative to the table file's "
-     "folder ({folder}))"),
+     "folder ({folder}), or name a built-in tree: mdrlbt scenarios lists them)"),
     (GOOD.replace("steps: 10", "steps: -1"),
      "5:66: error: rows.1.steps: Input should be greater than or equal to 0"),
     (GOOD.replace("id: a,", "id: a, after: [b],").replace("steps: 10", "steps: 10, after: [a]"),
@@ -133,6 +133,24 @@ def test_a_row_started_from_trained_rows_may_train_nothing(folder: Path) -> None
                     "init_from: {navigator: b}}\n")  # fmt: skip
     loaded = load_table(path)
     assert [loaded.table.seeds(row) for row in loaded.table.rows] == [[0], [0, 1, 2], [0, 1, 2]]
+
+
+def test_a_row_names_a_builtin_tree_where_the_table_has_no_such_file(folder: Path) -> None:
+    path = folder / "table.yaml"
+    path.write_text(
+        GOOD.replace("tree: bt.yaml", "tree: trees/exp1_bt.yaml").replace(
+            "tree: ppo.yaml", "tree: exp1_bt_ppo.yaml"
+        )
+    )
+    (folder / "ppo.yaml").unlink()
+    loaded = load_table(path)
+    assert [loaded.tree_path(row) for row in loaded.table.rows] == [
+        (ROOT / "trees" / "exp1_bt.yaml").resolve(),
+        (ROOT / "trees" / "exp1_bt_ppo.yaml").resolve(),
+    ]
+    shutil.copyfile(ROOT / "trees" / "exp1_bt_ppo.yaml", folder / "exp1_bt_ppo.yaml")
+    loaded = load_table(path)  # a file beside the table wins
+    assert loaded.tree_path(loaded.table.rows[1]) == (folder / "exp1_bt_ppo.yaml").resolve()
 
 
 def test_table1_loads_and_names_every_tree_once() -> None:
