@@ -150,9 +150,8 @@ def test_experiment_finds_the_builtin_trees_and_tables(installed: Installed) -> 
     assert rows[0]["score_greedy"] == here.score_mean
     installed.run("experiment", "experiments/table1.yaml", "--only", "exp1_bt", "--episodes", "8")
     table = json.loads((installed.work / "runs/table1/table1.json").read_text("utf-8"))
-    assert [(row["row"], row["score_greedy"]) for row in table["rows"]] == [
-        ("exp1_bt", rows[0]["score_greedy"])
-    ]
+    done = [(row["row"], row["score_greedy"]) for row in table["rows"] if row["seeds_done"]]
+    assert done == [("exp1_bt", rows[0]["score_greedy"])]
 
 
 def test_scenarios_lists_and_init_copies_the_package_data(installed: Installed) -> None:
