@@ -11,7 +11,8 @@ evaluating it are compared, on the same seed, copies and episodes:
   acting from its ``.onnx`` file, with neither torch nor a learner.
 
 Printed per run: the episodes whose score and time equal torch's, and two timings, each the
-median over ``--rounds`` rounds that alternate between the three:
+median over ``--rounds`` rounds that alternate between the three (each round starting with
+the next one, so that a load that rises within a round favours none):
 
 - the loop: the seconds of ``loop.run`` (the world and brains are built before the clock
   starts, once per way, in this process);
@@ -110,12 +111,14 @@ def compare(run: Path, folder: Path, args: argparse.Namespace) -> str:
     loop_s: dict[str, list[float]] = {way: [] for way in WAYS}
     command_s: dict[str, list[float]] = {way: [] for way in WAYS}
     logs, summaries = {}, {}
-    for _ in range(args.rounds):
-        for way in WAYS:
+    for round_index in range(args.rounds):
+        turn = round_index % len(WAYS)  # each round starts with another way
+        order = WAYS[turn:] + WAYS[:turn]
+        for way in order:
             start = time.perf_counter()
             logs[way] = loops[way].loop.run(args.episodes)
             loop_s[way].append(time.perf_counter() - start)
-        for way in WAYS:
+        for way in order:
             wall, summaries[way] = command(way, run, folder, args.episodes, args.envs, args.seed)
             command_s[way].append(wall)
     torch_log = logs["torch"]
