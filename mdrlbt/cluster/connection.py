@@ -66,8 +66,9 @@ def connect(address: str, num_cpus: int | None = None) -> Any:
     if target is not None:
         _check_reachable(*target)
     options: dict[str, Any] = {"logging_level": logging.WARNING, "log_to_driver": True}
-    if address == LOCAL:
+    if address == LOCAL:  # this machine alone: every socket on loopback
         options |= {"num_cpus": num_cpus, "include_dashboard": False}
+        options["_node_ip_address"] = "127.0.0.1"
     else:
         options["address"] = address
         if target is not None and target[0] in ("127.0.0.1", "localhost", "::1"):

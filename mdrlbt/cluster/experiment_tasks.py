@@ -45,10 +45,9 @@ def run_unit(
     from mdrlbt.sim.world import SIM_THREADS_VARIABLE
 
     os.environ[SIM_THREADS_VARIABLE] = str(cpus)
-    from mdrlbt.rl.threads import limit_blas_threads, pin_torch_threads
+    from mdrlbt.rl.threads import limit_blas_threads
 
-    limit_blas_threads()
-    pin_torch_threads()
+    limit_blas_threads()  # torch's threads are pinned where a learner is built
 
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)

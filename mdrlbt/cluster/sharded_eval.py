@@ -66,10 +66,9 @@ class ShardEvaluator:
         from mdrlbt.sim.world import SIM_THREADS_VARIABLE
 
         os.environ[SIM_THREADS_VARIABLE] = str(sim_threads)
-        from mdrlbt.rl.threads import limit_blas_threads, pin_torch_threads
+        from mdrlbt.rl.threads import limit_blas_threads
 
-        limit_blas_threads()
-        pin_torch_threads()
+        limit_blas_threads()  # torch's threads are pinned where a learner is built
         self.target = target
         self._runs: dict[int, Any] = {}
 
@@ -146,14 +145,18 @@ def evaluate_on_ray(
     workers: int,
     on_progress: Callable[[int], None] | None = None,
     on_shard: Callable[[WorkerPool, int], None] | None = None,
+    pool: WorkerPool | None = None,
 ) -> tuple[str, EpisodeLog]:
     """Play episodes ``0..episodes-1`` of ``target`` over ``workers`` actors; returns the
     scenario's name and the merged log (every episode once, in index order).
-    ``on_shard(pool, index)`` is told of each shard as it comes back."""
+    ``on_shard(pool, index)`` is told of each shard as it comes back. The actors are started
+    for the call and stopped after it, unless ``pool`` (of ``target``) is given."""
     from ray.exceptions import RayActorError, RayTaskError
 
     blocks = shards(episodes, workers * SHARDS_PER_WORKER)
-    pool = WorkerPool(ray, target, min(workers, len(blocks)))
+    own_pool = pool is None
+    if pool is None:
+        pool = WorkerPool(ray, target, min(workers, len(blocks)))
     pending = list(range(len(blocks)))
     running: dict[Any, tuple[int, int]] = {}  # result ref -> (shard, worker index)
     logs: dict[int, EpisodeLog] = {}
@@ -184,5 +187,6 @@ def evaluate_on_ray(
             if on_shard is not None:
                 on_shard(pool, shard)
     finally:
-        pool.close()
+        if own_pool:
+            pool.close()
     return scenario, merge_logs([logs[index] for index in range(len(blocks))])
