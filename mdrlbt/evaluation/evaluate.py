@@ -136,7 +136,7 @@ def record(
 
     recorder = EpisodeRecorder(
         count, first_episode, run.world, run.loop.trees, list(run.brains.values()),
-        run.sim.event_counts, EVENTS, run.doc, source, seed, stochastic, checkpoint,
+        run.sim.signal_totals, EVENTS, run.doc, source, seed, stochastic, checkpoint,
     )  # fmt: skip
     run.loop.recorder = recorder
     return recorder

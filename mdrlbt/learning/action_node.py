@@ -11,13 +11,15 @@ tick while its goal neither holds nor has become impossible it asks its brain fo
 - a halt by its parent (a reactive parent or a Timeout preempting it): truncated too.
 
 Per-step rewards (``step_penalty``, ``wall_penalty`` per new wall contact,
-``violation_penalty`` per broken rule, ``task_reward`` per task completed and ``item_reward``
-per item picked up while the node runs; rewards, so costs are negative) are added by the brain
-after every physics step (``ActionBrain.after_world_step``). Left out, they take the scenario's
-shaped reward for the node's goal: a ``complete`` node (the flat baseline) earns the task
-file's ``task_completed`` and ``item_picked`` on the way, as a flat agent of the gym env
-does. ``goal``/``target`` name a scenario predicate and its object (``reach`` ``victim``);
-the world resolves them to a ``Goal``.
+``violation_penalty`` per broken rule, ``task_reward`` per task completed, ``item_reward``
+per item picked up while the node runs and ``progress_reward`` per metre moved toward the
+node's target; rewards, so costs are negative) are added by the brain after every physics
+step (``ActionBrain.after_world_step``). Left out, they take the scenario's shaped reward for
+the node's goal: a ``complete`` node (the flat baseline) earns the task file's
+``task_completed`` and ``item_picked`` on the way, as a flat agent of the gym env does, and a
+node with a target earns progress toward it (``ScenarioRewards``). ``goal``/``target`` name
+a scenario predicate and its object (``reach`` ``victim``); the world resolves them to a
+``Goal``.
 """
 
 from __future__ import annotations
@@ -54,6 +56,7 @@ class LearnSettings:
     violation_penalty: float
     task_reward: float
     item_reward: float
+    progress_reward: float
     goal: str = ""
     target: str = ""
     max_steps: int = 0
@@ -81,6 +84,7 @@ class LearnSettings:
             rule_break=self.violation_penalty,
             task_completed=self.task_reward,
             item_picked=self.item_reward,
+            progress=self.progress_reward,
         )
 
 

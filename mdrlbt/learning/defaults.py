@@ -24,7 +24,16 @@ the runs):
 - option brains (learning composite nodes) see a few decisions per episode, so their
   buffers and update cadence are counted in decisions: PPO planners update every
   ``PLANNER_DECISIONS_PER_COPY`` decisions of every copy, SAC planners take
-  ``1 / PLANNER_SAC_STEPS_PER_UPDATE`` gradient steps per decision.
+  ``1 / PLANNER_SAC_STEPS_PER_UPDATE`` gradient steps per decision;
+- a ``Learn`` node with a target (``reach``, ``hold``, ``task``) that sets no
+  ``progress_reward`` (and whose brain and task file set none) earns
+  ``PROGRESS_PER_HALF_EXTENT`` over the half-width of the scene's placement area per metre
+  it moves toward its target (0.1 on the 15 m fire_rescue arenas), and loses as much moving
+  away. Without it the only positive reward is the goal's, which a random walk finds in
+  a few percent of its episodes: a fire_rescue_2 tree whose first node fetches the
+  extinguisher then learned nothing for 600k steps on one seed of three. The sum over an
+  option telescopes to the distance it closed, so what the node is best at stays the
+  same: getting to its target.
 """
 
 from __future__ import annotations
@@ -44,6 +53,7 @@ SAC_STEPS_PER_UPDATE = 6.0
 PLANNER_DECISIONS_PER_COPY = 4
 PLANNER_MINIBATCHES = 4
 PLANNER_SAC_STEPS_PER_UPDATE = 0.25
+PROGRESS_PER_HALF_EXTENT = 0.75
 
 SAC_ACTION_HYPERPARAMETERS: dict[str, Any] = {
     "learning_rate": 1.0e-3,

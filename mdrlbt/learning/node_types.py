@@ -35,6 +35,7 @@ REWARD_PORTS = (
     ("violation_penalty", "Reward on a broken rule", 0.0),
     ("task_reward", "Reward per task completed while the node runs", 0.0),
     ("item_reward", "Reward per item picked up while the node runs", 0.0),
+    ("progress_reward", "Reward per metre moved toward the node's target", 0.0),
 )
 """A ``Learn`` node's reward constants: port name, description, default. A port left out
 takes the brain's ``rewards:`` value, else the scenario's (its task file's ``reward:`` block,

@@ -30,8 +30,11 @@ from mdrlbt.rl.buffers import TransitionStore
 from mdrlbt.rl.transitions import ActionSpace, Transitions
 
 EVENTS = ("wall_contact", "rule_break", "task_completed", "item_picked")
-"""Events of a copy's episode that earn learning action nodes a reward, in the column order
-of the world's ``event_counts``."""
+"""Events of a copy's episode that earn learning action nodes a reward (counts)."""
+SIGNALS = (*EVENTS, "progress")
+"""What learning action nodes are rewarded for after a control step, in the column order of
+the world's ``signal_totals``: the ``EVENTS`` counted, and the metres the copy moved toward
+its current target (negative when it moved away)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,16 +42,18 @@ class StepRewards:
     """Reward a learning action node gets after every control step it acted in (negative
     values are costs): ``per_step`` always, and per event of its copy in that step:
     ``wall_contact`` per new wall contact, ``rule_break`` per broken rule of the scenario,
-    ``task_completed`` per task done and ``item_picked`` per item picked up."""
+    ``task_completed`` per task done and ``item_picked`` per item picked up; ``progress`` per
+    metre its copy moved toward its target."""
 
     per_step: float = 0.0
     wall_contact: float = 0.0
     rule_break: float = 0.0
     task_completed: float = 0.0
     item_picked: float = 0.0
+    progress: float = 0.0
 
-    def per_event(self) -> tuple[float, ...]:
-        return tuple(getattr(self, name) for name in EVENTS)
+    def per_signal(self) -> tuple[float, ...]:
+        return tuple(getattr(self, name) for name in SIGNALS)
 
 
 NO_STEP_REWARDS = StepRewards()
@@ -83,10 +88,10 @@ class OpenTransitions:
         self.slot_copy = slot_copy
         self.per_step = np.array([r.per_step for r in step_rewards], dtype=np.float64)
         self.event_reward = np.array(
-            [r.per_event() for r in step_rewards], dtype=np.float64
-        ).reshape(-1, len(EVENTS))
+            [r.per_signal() for r in step_rewards], dtype=np.float64
+        ).reshape(-1, len(SIGNALS))
         self._reward = np.zeros(slots, dtype=np.float64)
-        self._onsets = np.zeros((slots, len(EVENTS)), dtype=np.float64)
+        self._onsets = np.zeros((slots, len(SIGNALS)), dtype=np.float64)
         used = self.event_reward.any(axis=0)
         self._event_columns = [int(c) for c in np.flatnonzero(used[1:]) + 1]
 
@@ -123,14 +128,15 @@ class OpenTransitions:
 
     def earn(self, onsets: np.ndarray) -> np.ndarray:
         """One control step passed: count it for every open transition and add each open
-        slot's per-step rewards: the per-step cost and, per event of ``EVENTS`` its copy had
-        in this step (``onsets``, one row per copy), that event's reward. Returns every
-        slot's reward of the step (0 for a slot without an open transition)."""
+        slot's per-step rewards: the per-step cost and, for each signal of ``SIGNALS``, what
+        its copy had of it in this step (``onsets``, one row per copy) times the slot's
+        reward for it. Returns every slot's reward of the step (0 for a slot without an open
+        transition)."""
         self.pass_step()
         reward, per_slot = self._reward, self._onsets
         np.take(onsets, self.slot_copy, axis=0, out=per_slot)
         per_slot *= self.event_reward
-        # summed event by event, in EVENTS order, so that the float sums stay the same
+        # summed signal by signal, in SIGNALS order, so that the float sums stay the same
         reward[:] = per_slot[:, 0]
         for column in self._event_columns:
             reward += per_slot[:, column]

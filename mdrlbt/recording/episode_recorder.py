@@ -99,7 +99,7 @@ class _CopyRecord:
                 self.uid_of_slot[(id(brain), int(node.slot))] = uid
                 if getattr(node, "learns_actions", False):
                     rewards = node.settings.step_rewards()  # constants once attached
-                    self.learners.append((uid, node, rewards.per_step, rewards.per_event()))
+                    self.learners.append((uid, node, rewards.per_step, rewards.per_signal()))
         self.answers = {brain.name: _Answers() for brain in brains}
         self.rows: dict[str, list[Any]] = {
             name: []
@@ -127,7 +127,8 @@ class _CopyRecord:
 class EpisodeRecorder:
     """Records episodes ``first_episode`` to ``first_episode + count - 1`` of an evaluation
     in ``world``; ``trees`` is the loop's list of every copy's tree (read when a copy starts
-    an episode), ``event_counts`` every copy's counts of ``EVENTS`` so far."""
+    an episode), ``signal_totals`` every copy's totals of ``SIGNALS`` so far (the first
+    ``event_names`` columns are the counted events)."""
 
     def __init__(
         self,
@@ -136,7 +137,7 @@ class EpisodeRecorder:
         world: World,
         trees: list[Tree],
         brains: Sequence[Brain],
-        event_counts: Callable[[], np.ndarray],
+        signal_totals: Callable[[], np.ndarray],
         event_names: Sequence[str],
         doc: TreeDocument,
         source: str,
@@ -151,7 +152,7 @@ class EpisodeRecorder:
         self.world = world
         self.trees = trees
         self.brains = list(brains)
-        self.event_counts = event_counts
+        self.signal_totals = signal_totals
         self.event_names = list(event_names)
         self.doc = doc
         self.registry = default_registry()
@@ -170,7 +171,7 @@ class EpisodeRecorder:
         self.done = count <= 0
         self.rays_seen = any("rays" in brain.settings.observations for brain in self.brains)
         """Whether the agent casts its ray fan (a brain observes it): else none is kept."""
-        self._counts_before = np.zeros((world.n_envs, len(self.event_names)), dtype=np.int64)
+        self._totals_before = signal_totals().copy()
         for brain in self.brains:
             brain.watch = self
 
@@ -186,10 +187,10 @@ class EpisodeRecorder:
                 if not self.nodes:
                     self.nodes = tree_nodes(tree, self.registry)
         if self.copies:
-            counts = self.event_counts()
+            totals = self.signal_totals()
             for copy in copies.tolist():
                 if copy in self.copies:
-                    self._counts_before[copy] = counts[copy]
+                    self._totals_before[copy] = totals[copy]
 
     def before_tick(self) -> None:
         for copy, record in self.copies.items():
@@ -202,11 +203,11 @@ class EpisodeRecorder:
             return
         world = self.world
         recorded = np.fromiter(self.copies, dtype=np.intp, count=len(self.copies))
-        counts = self.event_counts()[recorded]
-        onsets = counts - self._counts_before[recorded]
-        self._counts_before[recorded] = counts
+        totals = self.signal_totals()[recorded]
+        onsets = totals - self._totals_before[recorded]
+        self._totals_before[recorded] = totals
         scores = world.scores()[recorded].tolist()
-        events = onsets.astype(np.int16)
+        events = onsets[:, : len(self.event_names)].astype(np.int16)
         if self.rays_seen:  # the fan of every recorded copy at once
             rays, length = world.rays, float(world.config.rays.length)
             dist, geoms = rays.dist[recorded], rays.geom[recorded]
@@ -290,14 +291,14 @@ class EpisodeRecorder:
         rows["objects"].append(state.object_xy[copy].astype(np.float32))
         rows["visible"].append(state.visible[copy].copy())
 
-    def _step_rewards(self, record: _CopyRecord, onsets: list[int]) -> None:
+    def _step_rewards(self, record: _CopyRecord, onsets: list[float]) -> None:
         """Each learning action node that acted in this step: its reward by term."""
-        for uid, node, per_step, per_event in record.learners:
+        for uid, node, per_step, per_signal in record.learners:
             if node.status is not Status.RUNNING:
                 continue
             terms = [
                 per_step,
-                *(reward * count for reward, count in zip(per_event, onsets, strict=True)),
+                *(reward * amount for reward, amount in zip(per_signal, onsets, strict=True)),
             ]
             terms += [0.0] * (len(REWARD_TERMS) - len(terms))
             if any(terms):

@@ -21,10 +21,11 @@ score, time and outcome. The arrays of episode ``k`` are named ``e{k}/NAME``:
   ``B/probs`` (every action's probability; NaN for continuous actions), ``B/value`` (the
   critic's estimate), ``B/mask`` (the children an option node could still choose);
 - the reward of every learning action node in every decision it acted in, by term:
-  ``rw_decision``, ``rw_uid``, ``rw_terms`` (columns ``REWARD_TERMS``).
+  ``rw_decision``, ``rw_uid``, ``rw_terms`` (columns named by the header's
+  ``reward_terms``: ``REWARD_TERMS`` when written).
 
 A reader refuses a file of a later version than it knows; a version adds fields only, so
-an older file reads with the current code.
+an older file reads with the current code. Version 2 added the ``progress`` reward term.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ from typing import Any
 import numpy as np
 
 FORMAT = "mdrlbt-recording"
-VERSION = 1
+VERSION = 2
 SUFFIX = ".mdrlrec"
 STATUS_NAMES = ("IDLE", "RUNNING", "SUCCESS", "FAILURE", "SKIPPED")
 REWARD_TERMS = (
@@ -47,6 +48,7 @@ REWARD_TERMS = (
     "rule_break",
     "task_completed",
     "item_picked",
+    "progress",
     "success",
     "failure",
 )
@@ -187,6 +189,8 @@ class Recording:
     events: list[str]
     episodes: list[EpisodeRecord]
     checkpoint: str = ""
+    reward_terms: list[str] = field(default_factory=lambda: list(REWARD_TERMS))
+    """The columns of every episode's ``rw_terms``."""
 
     def node(self, uid: int) -> NodeInfo:
         return self.nodes[uid - 1]
@@ -213,7 +217,7 @@ class Recording:
         data["nodes"] = [asdict(n) for n in self.nodes]
         data["brains"] = [asdict(b) for b in self.brains]
         data["arena"] = asdict(self.arena)
-        data["reward_terms"] = list(REWARD_TERMS)
+        data["reward_terms"] = list(self.reward_terms)
         data["episodes"] = episodes
         return data
 
@@ -304,4 +308,5 @@ def _recording(archive: zipfile.ZipFile, header: dict[str, Any]) -> Recording:
         events=header["events"],
         episodes=episodes,
         checkpoint=header.get("checkpoint", ""),
+        reward_terms=header["reward_terms"],
     )

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from mdrlbt.recording.format import REWARD_TERMS, STATUS_NAMES, EpisodeRecord, Recording
+from mdrlbt.recording.format import STATUS_NAMES, EpisodeRecord, Recording
 
 PLACES = 3
 """Decimals kept of positions, times and rewards (millimetres and milliseconds)."""
@@ -75,7 +75,7 @@ def viewer_data(recording: Recording) -> dict[str, Any]:
     header.pop("xml")
     header.pop("episodes")
     header["statusNames"] = list(STATUS_NAMES)
-    header["rewardTerms"] = list(REWARD_TERMS)
+    header["rewardTerms"] = list(recording.reward_terms)
     header["episodes"] = [episode_data(e) for e in recording.episodes]
     return header
 

@@ -109,6 +109,7 @@ class NodeRewards(Strict):
     violation_penalty: float | None = None
     task_reward: float | None = None
     item_reward: float | None = None
+    progress_reward: float | None = None
 
 
 class BrainSettings(Strict):

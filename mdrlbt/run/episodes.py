@@ -15,9 +15,9 @@ evaluation (``EpisodeLoop.tick`` and ``_advance``):
 3. a copy whose root returned SUCCESS or FAILURE is marked finished (its clock stops);
 4. scripted answerers (the ``Navigator`` of ``MoveTo``) write their actions, the actions
    become the controls and the world steps;
-5. while learning, the per-step rewards (costs, and the events of ``EVENTS``: new wall
-   contacts, broken rules, completed tasks, picked items) go to the learning nodes that
-   acted.
+5. while learning, the per-step rewards (costs, and the signals of ``SIGNALS``: new wall
+   contacts, broken rules, completed tasks, picked items, progress toward the target) go
+   to the learning nodes that acted.
 
 A tree ticked again in step 2 re-runs, at the same simulated time, whatever its parents tick
 before the option node: conditions, reactive re-checks and decorators see an unchanged world
@@ -59,7 +59,7 @@ from mdrlbt.bt.status import Status
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.option_brain import OptionBrain
-from mdrlbt.learning.transitions import EVENTS, RewardLedger
+from mdrlbt.learning.transitions import SIGNALS, RewardLedger
 
 DEFAULT_MAX_ROUNDS = 8
 
@@ -89,9 +89,9 @@ class ScenarioWorld(Protocol):
 
     def scores(self) -> np.ndarray: ...
 
-    def event_counts(self) -> np.ndarray:
-        """(n_envs, len(EVENTS)): each copy's count of every rewarded event in its episode so
-        far (counts that only grow within an episode)."""
+    def signal_totals(self) -> np.ndarray:
+        """(n_envs, len(SIGNALS)): each copy's total of every rewarded signal in its episode
+        so far (``EVENTS`` counts, which only grow within an episode, then progress)."""
         ...
 
     def timed_out(self) -> np.ndarray: ...
@@ -186,8 +186,8 @@ class EpisodeLoop:
         self.counting = np.ones(n, dtype=bool)
         """Copies whose episodes are ticked and counted (``run`` stops the spare ones)."""
         self.episode_steps = np.zeros(n, dtype=np.int64)
-        self._counts = world.event_counts().astype(np.float64) if learning else None
-        self._onsets = np.zeros((n, len(EVENTS)))
+        self._totals = world.signal_totals().copy() if learning else None
+        self._onsets = np.zeros((n, len(SIGNALS)))
         self.recorder: EpisodeWatch | None = None
         """Records measured episodes while it is not ``done`` (``run`` calls it)."""
         self.total_steps = 0
@@ -238,8 +238,9 @@ class EpisodeLoop:
         self.steps += 1
         if self.learning:
             onsets = self._onsets
-            np.subtract(world.event_counts(), self._counts, out=onsets)
-            self._counts += onsets
+            totals = world.signal_totals()
+            np.subtract(totals, self._totals, out=onsets)
+            self._totals[:] = totals
             for brain in self.brains:
                 brain.after_world_step(onsets)
 
@@ -296,8 +297,8 @@ class EpisodeLoop:
         if self.ledger is not None:
             self.ledger.clear(copies)
         self.episode_steps[copies] = 0
-        if self._counts is not None:
-            self._counts[copies] = self.world.event_counts()[copies]
+        if self._totals is not None:
+            self._totals[copies] = self.world.signal_totals()[copies]
 
     # -- evaluation ----------------------------------------------------------------------------
     def measure_step(self) -> npt.NDArray[np.intp]:

@@ -21,7 +21,8 @@ import numpy as np
 from mdrlbt.bt.node import TreeNode
 from mdrlbt.learning.attachment import Goal
 from mdrlbt.learning.brains import Brain
-from mdrlbt.learning.transitions import EVENTS
+from mdrlbt.learning.defaults import PROGRESS_PER_HALF_EXTENT
+from mdrlbt.learning.transitions import SIGNALS
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.scenario_catalog import ACTION_SPACES, GOAL_PREDICATES
 from mdrlbt.sim.world import World
@@ -41,7 +42,9 @@ def action_space(name: str) -> ActionSpace | None:
 
 class SimWorld:
     """``ScenarioWorld`` over a ``World``; ``version[0]`` counts changes of the world state
-    (steps, resets, new targets) so that observers know when to recompute."""
+    (steps, resets, new targets) so that observers know when to recompute. It also measures
+    each copy's progress toward its current target: the straight-line distance before a
+    step minus the distance after it, to the target set when the step began."""
 
     def __init__(self, world: World) -> None:
         self.world = world
@@ -49,7 +52,18 @@ class SimWorld:
         self.version = [0]
         self.decision_seconds = float(world.scene.decision_seconds)
         self.time_limit = float(world.config.time_limit)
-        self._counts = np.zeros((world.n_envs, len(EVENTS)), dtype=np.int64)
+        self._totals = np.zeros((world.n_envs, len(SIGNALS)))
+        self._progress = np.zeros(world.n_envs)
+        """Metres each copy moved toward its targets in its episode so far."""
+        self._copies = np.arange(world.n_envs)
+
+    def _target_distance(self) -> np.ndarray:
+        """Each copy's distance to its target (0 without one)."""
+        world = self.world
+        target = world.target
+        aimed = target >= 0
+        xy = world.state.object_xy[self._copies, np.where(aimed, target, 0)]
+        return np.where(aimed, np.hypot(*(xy - world.agent_xy).T), 0.0)
 
     def set_actions(self, actions: np.ndarray) -> None:
         self.world.set_actions(actions)
@@ -59,11 +73,14 @@ class SimWorld:
         return self.world.state
 
     def step(self) -> None:
+        before = self._target_distance()
         self.world.step()
+        self._progress += before - self._target_distance()
         self.version[0] += 1
 
     def reset(self, copies: np.ndarray | None = None, first_episode: int | None = None) -> None:
         self.world.reset(copies, first_episode)
+        self._progress[slice(None) if copies is None else copies] = 0.0
         self.version[0] += 1
 
     @property
@@ -84,15 +101,17 @@ class SimWorld:
     def scores(self) -> np.ndarray:
         return self.world.scores()
 
-    def event_counts(self) -> np.ndarray:
-        """Columns in ``EVENTS`` order: wall contacts, broken rules, tasks done, items held."""
+    def signal_totals(self) -> np.ndarray:
+        """Columns in ``SIGNALS`` order: wall contacts, broken rules, tasks done, items held,
+        metres of progress toward the targets."""
         state = self.world.state
-        counts = self._counts
-        counts[:, 0] = state.wall_contacts
-        counts[:, 1] = state.violations.sum(axis=1)
-        counts[:, 2] = (state.done & state.required).sum(axis=1)
-        counts[:, 3] = state.holding.sum(axis=1)
-        return counts
+        totals = self._totals
+        totals[:, 0] = state.wall_contacts
+        totals[:, 1] = state.violations.sum(axis=1)
+        totals[:, 2] = (state.done & state.required).sum(axis=1)
+        totals[:, 3] = state.holding.sum(axis=1)
+        totals[:, 4] = self._progress
+        return totals
 
     def timed_out(self) -> np.ndarray:
         return self.world.state.timed_out
@@ -114,10 +133,14 @@ class ScenarioRewards:
     shaped reward a flat agent of the gym env gets), so every node speaks the scene's scale:
     the per-decision cost, the wall and rule costs, and for nodes whose goal spans the
     episode (``complete``, or none) the reward per task done and item picked, with
-    ``all_completed`` as the success reward of ``complete``."""
+    ``all_completed`` as the success reward of ``complete``. Nodes with a target (``reach``,
+    ``hold``, ``task``) earn the task file's ``progress`` per metre moved toward it, by
+    default ``PROGRESS_PER_HALF_EXTENT`` over the placement area's half-width."""
 
     def __init__(self, world: World) -> None:
         self.spec = world.config.reward
+        given = self.spec.progress
+        self.progress = PROGRESS_PER_HALF_EXTENT / world.scale if given is None else given
 
     def __call__(self, goal: str) -> dict[str, float]:
         spec = self.spec
@@ -129,6 +152,8 @@ class ScenarioRewards:
         if goal in SPANNING_GOALS:
             defaults["task_reward"] = spec.task_completed
             defaults["item_reward"] = spec.item_picked
+        else:
+            defaults["progress_reward"] = self.progress
         if goal == "complete":
             defaults["success_reward"] = spec.all_completed
         return defaults

@@ -129,6 +129,10 @@ class RewardSpec(Strict):
     wall_contact: float = -0.1
     violation: float = -0.01
     """Multiplies each violation's score penalty."""
+    progress: float | None = None
+    """Not for the flat agent: per metre a ``Learn`` node with a target moves toward it (the
+    default of its ``progress_reward``); None: scaled to the placement area
+    (``mdrlbt.learning.defaults.PROGRESS_PER_HALF_EXTENT``)."""
 
 
 class RaySpec(Strict):

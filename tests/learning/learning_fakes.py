@@ -17,7 +17,7 @@ from mdrlbt.learning.attachment import CopyLearning, LearningRuntime, attach_bra
 from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, learner_factory
 from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.observers import ArrayObserver, Observer
-from mdrlbt.learning.transitions import EVENTS
+from mdrlbt.learning.transitions import SIGNALS
 from mdrlbt.rl.config import BrainSettings
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.run.episodes import EpisodeLoop
@@ -76,8 +76,8 @@ class FakeWorldBase:
     def times(self) -> np.ndarray:
         return self.time
 
-    def event_counts(self) -> np.ndarray:
-        counts = np.zeros((self.n_envs, len(EVENTS)), dtype=np.int64)
+    def signal_totals(self) -> np.ndarray:
+        counts = np.zeros((self.n_envs, len(SIGNALS)))
         counts[:, 0], counts[:, 1], counts[:, 2] = self.walls, self.rules, self.tasks
         return counts
 

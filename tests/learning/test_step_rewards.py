@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from learning_fakes import (
     ArrayObserver,
     PointWorld,
@@ -114,4 +116,41 @@ def test_scenario_rewards_follow_the_task_file() -> None:
         "step_penalty": -0.001,
         "wall_penalty": -0.1,
         "violation_penalty": -0.1,
+        "progress_reward": 0.75 / 7.5,  # PROGRESS_PER_HALF_EXTENT over the arena's 7.5 m
     }
+
+
+def test_a_task_file_sets_the_progress_reward_of_nodes_with_a_target() -> None:
+    from types import SimpleNamespace
+
+    from mdrlbt.run.scenario import ScenarioRewards
+    from mdrlbt.sim.task_config import RewardSpec
+
+    world = SimpleNamespace(config=SimpleNamespace(reward=RewardSpec(progress=0.3)), scale=5.0)
+    defaults = ScenarioRewards(world)  # type: ignore[arg-type]
+    assert defaults("hold")["progress_reward"] == 0.3
+    assert "progress_reward" not in defaults("complete")  # no target: nothing to approach
+    assert "progress_reward" not in defaults("")
+
+
+def test_progress_is_the_distance_closed_toward_the_target_set_when_the_step_began() -> None:
+    import numpy as np
+
+    from mdrlbt.run.scenario import SimWorld
+    from mdrlbt.sim.world import World
+
+    world = World("fire_rescue_1", 2, seed=3, nthread=1)
+    sim = SimWorld(world)
+    sim.reset()
+    victim = world.object_index("victim")
+    world.set_target(0, victim)  # copy 1 has no target: no progress
+    distance = [np.hypot(*(world.state.object_xy[0, victim] - world.agent_xy[0]))]
+    for _ in range(20):
+        world.set_actions(np.array([0, 0]))  # forward
+        sim.step()
+        distance.append(np.hypot(*(world.state.object_xy[0, victim] - world.agent_xy[0])))
+    progress = sim.signal_totals()[:, 4]
+    assert progress[0] == pytest.approx(distance[0] - distance[-1])
+    assert progress[0] != 0.0 and progress[1] == 0.0
+    sim.reset(np.array([0]))
+    assert sim.signal_totals()[0, 4] == 0.0  # counted per episode
