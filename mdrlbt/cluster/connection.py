@@ -56,13 +56,37 @@ def _check_reachable(host: str, port: int) -> None:
         ) from None
 
 
+def _auto_address() -> tuple[str, int]:
+    """The cluster ``auto`` means (``RAY_ADDRESS``, else the one ``ray start`` recorded on
+    this machine), as ``ray.init`` would find it."""
+    from ray._private.services import get_ray_address_from_environment
+
+    try:
+        found = get_ray_address_from_environment(AUTO, None)
+    except Exception:  # Ray's own ConnectionError: nothing recorded
+        found = AUTO
+    if found == AUTO:
+        raise ClusterError(
+            "--ray auto: no Ray cluster was started on this machine; start one with "
+            "'ray start --head' or give its address as HOST:PORT"
+        )
+    target = parse_address(found)
+    assert target is not None
+    return target
+
+
 def connect(address: str, num_cpus: int | None = None) -> Any:
     """Connect this process to the cluster at ``address`` (or start a local instance of
     ``num_cpus`` CPUs); returns the ``ray`` module. ``ClusterError`` when it cannot."""
     ray = import_ray()
     if ray.is_initialized():
         return ray
-    target = parse_address(address)
+    if address == LOCAL:
+        target = None
+    elif address == AUTO:
+        target = _auto_address()
+    else:
+        target = parse_address(address)
     if target is not None:
         _check_reachable(*target)
     options: dict[str, Any] = {"logging_level": logging.WARNING, "log_to_driver": True}
@@ -70,8 +94,10 @@ def connect(address: str, num_cpus: int | None = None) -> Any:
         options |= {"num_cpus": num_cpus, "include_dashboard": False}
         options["_node_ip_address"] = "127.0.0.1"
     else:
-        options["address"] = address
-        if target is not None and target[0] in ("127.0.0.1", "localhost", "::1"):
+        assert target is not None
+        host, port = target
+        options["address"] = f"{host}:{port}"
+        if host in ("127.0.0.1", "localhost", "::1"):  # keep this driver on loopback too
             options["_node_ip_address"] = "127.0.0.1"
     try:
         ray.init(**options)

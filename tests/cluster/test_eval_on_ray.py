@@ -86,6 +86,16 @@ def test_the_command_prints_and_plots_as_the_local_one(ray_head, tmp_path: Path)
     assert (tmp_path / "ray.png").read_bytes() == (tmp_path / "local.png").read_bytes()
 
 
+def test_auto_finds_the_cluster_ray_address_names(ray_head) -> None:
+    common = ("eval", EXP1, "--episodes", "16", "--json")
+    local = _mdrlbt(*common)
+    on_ray = _mdrlbt(
+        *common, "--ray", "auto", env={**ray_head.env, "RAY_ADDRESS": ray_head.address}
+    )
+    assert on_ray.returncode == 0, on_ray.stderr
+    assert json.loads(on_ray.stdout) == json.loads(local.stdout)
+
+
 @pytest.mark.parametrize(
     ("address", "message"),
     [

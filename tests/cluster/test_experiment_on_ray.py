@@ -158,3 +158,32 @@ def test_a_unit_whose_worker_died_resumes_from_its_checkpoint(
     assert [(o.row, o.status) for o in outcomes] == [("tiny_ppo", "done")]
     assert first.read_bytes() == written  # resumed from it, not trained afresh
     assert stored(out, "tiny_ppo", 3)["trained_steps"] >= 6000
+
+
+def test_the_command_writes_the_table_as_the_local_one(ray_head, tmp_path: Path) -> None:
+    import csv
+    import subprocess
+    import sys
+
+    table = write_table(tmp_path)
+
+    def experiment(out: Path, *more: str, env: dict | None = None) -> None:
+        done = subprocess.run(
+            [sys.executable, "-m", "mdrlbt.cli", "experiment", str(table), "--out", str(out),
+             "--episodes", "4", "--only", "tiny_ppo", *more],
+            capture_output=True, text=True, timeout=600, env=env,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stderr
+
+    experiment(tmp_path / "local")
+    experiment(tmp_path / "on_ray", "--ray", ray_head.address, env=ray_head.env)
+
+    def rows(out: Path) -> list[dict]:
+        with (out / "table.csv").open() as handle:
+            return [
+                {k: v for k, v in row.items() if not k.startswith("wall") and "seconds" not in k}
+                for row in csv.DictReader(handle)
+            ]
+
+    assert rows(tmp_path / "on_ray") == rows(tmp_path / "local")
+    assert (tmp_path / "on_ray" / "table.md").is_file()
