@@ -236,14 +236,6 @@ def eval_command(
         recording_out.parent.mkdir(parents=True, exist_ok=True)
         _check_output("eval", recording_out, "--record-to")
     copies = copies_for(episodes, envs)
-    if ray is not None:
-        scenario, log = _eval_on_ray(
-            ray, workers, path, exported, episodes, seed, envs, stochastic, chosen, backend
-        )
-        summary = EvalSummary.of(log, path, scenario, copies, seed, stochastic)
-        _print_summary(summary, log, as_json, plot)
-        return
-    run = _prepare_eval(path, exported, copies, seed, stochastic, chosen, backend)
     progress = Progress(
         "[progress.description]{task.description}",
         BarColumn(),
@@ -252,6 +244,17 @@ def eval_command(
         console=Console(stderr=True),
         transient=True,
     )
+    if ray is not None:
+        with progress:
+            task = progress.add_task("episodes", total=episodes)
+            scenario, log = _eval_on_ray(
+                ray, workers, path, exported, episodes, seed, envs, stochastic, chosen, backend,
+                lambda done: progress.update(task, completed=done),
+            )  # fmt: skip
+        summary = EvalSummary.of(log, path, scenario, copies, seed, stochastic)
+        _print_summary(summary, log, as_json, plot)
+        return
+    run = _prepare_eval(path, exported, copies, seed, stochastic, chosen, backend)
     recorder = None
     if record:
         from mdrlbt.evaluation.evaluate import record as record_episodes
@@ -300,8 +303,10 @@ def _eval_on_ray(
     stochastic: bool,
     checkpoint: Path | None,
     backend: Backend,
+    on_progress: Callable[[int], None],
 ) -> tuple[str, Any]:
-    """The episodes played in shards by ``workers`` actors of the cluster at ``address``."""
+    """The episodes played in shards by ``workers`` actors of the cluster at ``address``
+    (``on_progress``: episodes done, as shards come back)."""
     from mdrlbt.cluster import ClusterError, connect
     from mdrlbt.cluster.connection import disconnect
     from mdrlbt.cluster.sharded_eval import EvalTarget, evaluate_on_ray
@@ -317,7 +322,7 @@ def _eval_on_ray(
     )  # fmt: skip
     try:
         ray = connect(address, num_cpus=workers)
-        return evaluate_on_ray(ray, target, episodes, workers)
+        return evaluate_on_ray(ray, target, episodes, workers, on_progress)
     except ClusterError as error:
         refuse("eval", str(error))
     except DiagnosticError as error:

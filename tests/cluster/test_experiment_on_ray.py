@@ -187,3 +187,26 @@ def test_the_command_writes_the_table_as_the_local_one(ray_head, tmp_path: Path)
 
     assert rows(tmp_path / "on_ray") == rows(tmp_path / "local")
     assert (tmp_path / "on_ray" / "table.md").is_file()
+
+
+def test_a_local_experiment_never_imports_ray(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    write_table(tmp_path)
+    table = tmp_path / "script_only.yaml"
+    table.write_text(
+        "mdrlbt_experiment: 1\nname: Script\ndefaults: {episodes: 2, eval_envs: 2, seeds: [0]}\n"
+        "rows:\n  - {id: plain_bt, experiment: 1, model: BT, tree: trees/exp1_bt.yaml}\n"
+        "claims: []\n"
+    )
+    report = (
+        "import sys\nfrom mdrlbt import cli\ntry:\n    cli.main(sys.argv[1:])\n"
+        "except SystemExit:\n    pass\nprint('ray' in sys.modules, file=sys.stderr)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", report, "experiment", str(table), "--out", str(tmp_path / "out")],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert (tmp_path / "out" / "results" / "plain_bt" / "seed_0.json").is_file(), done.stderr
+    assert done.stderr.splitlines()[-1] == "False"
