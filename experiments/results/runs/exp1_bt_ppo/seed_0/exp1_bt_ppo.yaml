@@ -24,6 +24,7 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4                # forward, backward, turn left, turn right
+    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
     hyperparameters:
       batch_size: 256
       buffer_size: 4096
