@@ -184,7 +184,7 @@ def test_navigator_matches_bt_ppo(name: str) -> None:
     network, frozen."""
     pre = load_document(str(ROOT / "trees" / f"{name}.yaml")).brains["navigator"]
     ppo = load_document(str(ROOT / "trees" / "exp1_bt_ppo.yaml")).brains["navigator"]
-    for field in ("observations", "actions", "network_settings"):
+    for field in ("observations", "actions", "network_settings", "action_repeat"):
         assert pre.settings.get(field) == ppo.settings.get(field), field
     assert pre.settings.get("frozen") is True
 
