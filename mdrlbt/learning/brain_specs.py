@@ -40,14 +40,17 @@ class BrainSpec:
     world_obs_size: int
 
 
-def learner_factory(settings: BrainSettings, seed: int) -> LearnerFactory:
+def learner_factory(
+    settings: BrainSettings, seed: int, acting_only: bool = False
+) -> LearnerFactory:
     """A factory that builds the brain's learner (``rl.algorithms.make_learner``) once its
-    sizes are known; the brain's own ``seed`` (if its settings give one) wins over ``seed``."""
+    sizes are known; the brain's own ``seed`` (if its settings give one) wins over ``seed``.
+    ``acting_only``: a learner without optimizers, restored from a checkpoint to act."""
     seeded = settings if settings.seed is not None else settings.model_copy(update={"seed": seed})
 
     def build(obs_size: int, space: ActionSpace, max_batch: int) -> Learner:
         from mdrlbt.rl.algorithms import make_learner
 
-        return make_learner(seeded, obs_size, space, max_batch)
+        return make_learner(seeded, obs_size, space, max_batch, acting_only)
 
     return build

@@ -13,7 +13,11 @@ Algorithm = PPO | SAC | DiscreteSAC
 
 
 def make_learner(
-    settings: BrainSettings, obs_size: int, space: ActionSpace, max_batch: int = 1024
+    settings: BrainSettings,
+    obs_size: int,
+    space: ActionSpace,
+    max_batch: int = 1024,
+    acting_only: bool = False,
 ) -> Algorithm:
     """PPO, or SAC (continuous) / DiscreteSAC (discrete) for ``algorithm: sac``.
 
@@ -21,6 +25,8 @@ def make_learner(
     Building a learner limits BLAS and torch to one thread for the whole process (see
     ``threads``): the same seed then gives the same run whatever the thread settings.
     Settings that would have no effect (``config.inactive_settings``) raise ``ValueError``.
+    An ``acting_only`` learner (restored from a checkpoint to act, never to learn) builds no
+    optimizer: its ``modules()`` are its networks, its ``update`` cannot run.
     """
     inactive = inactive_settings(settings)
     if inactive:
@@ -29,7 +35,9 @@ def make_learner(
     pin_torch_threads()
     seed = 0 if settings.seed is None else settings.seed
     if settings.algorithm == "ppo":
-        return PPO(settings, obs_size, space, seed=seed, max_batch=max_batch)
+        return PPO(
+            settings, obs_size, space, seed=seed, max_batch=max_batch, acting_only=acting_only
+        )
     if space.discrete:
-        return DiscreteSAC(settings, obs_size, space, seed=seed)
-    return SAC(settings, obs_size, space, seed=seed)
+        return DiscreteSAC(settings, obs_size, space, seed=seed, acting_only=acting_only)
+    return SAC(settings, obs_size, space, seed=seed, acting_only=acting_only)

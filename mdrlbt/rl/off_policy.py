@@ -77,8 +77,16 @@ class SampledBatch:
 class OffPolicyLearner:
     """Base of ``SAC`` and ``DiscreteSAC``; subclasses define ``act`` and ``gradient_step``."""
 
-    def __init__(self, settings: BrainSettings, obs_size: int, space: ActionSpace, seed: int):
+    def __init__(
+        self,
+        settings: BrainSettings,
+        obs_size: int,
+        space: ActionSpace,
+        seed: int,
+        acting_only: bool = False,
+    ) -> None:
         self.settings = settings
+        self.acting_only = acting_only
         self.hp: SACHyperparameters = settings.sac()
         self.obs_size = obs_size
         self.space = space
@@ -91,7 +99,7 @@ class OffPolicyLearner:
         self.buffer = ReplayBuffer(self.hp.buffer_size, obs_size, space)
         self.log_alpha = nn.Parameter(torch.tensor(math.log(self.hp.init_entcoef)))
         signals = settings.reward_signals
-        self.signals = make_reward_signals(signals, obs_size, space, seed)
+        self.signals = make_reward_signals(signals, obs_size, space, seed, acting_only)
         self.frozen = settings.frozen
         self.steps = 0
         self.updates = 0
@@ -182,14 +190,16 @@ class OffPolicyLearner:
 
     def bind_actor_critic(self, actor: nn.Module, critic: TwinCritic) -> None:
         """Own the actor and the twin critic, with the critic's frozen target copy, the one
-        optimizer of actor, critic and log α, and the Polyak update of the target."""
+        optimizer of actor, critic and log α (none for an ``acting_only`` learner), and the
+        Polyak update of the target."""
         self.actor = actor
         self.critic = critic
         self.critic_target = copy.deepcopy(critic).requires_grad_(False)
-        params = [*actor.parameters(), *critic.parameters(), self.log_alpha]
-        self.optimizer = torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
-        self.gradients = FlatGradients(params)
         self.update_targets = PolyakAverager(self.critic_target, critic)
+        if not self.acting_only:  # the first optimizer built imports torch._dynamo (~1 s)
+            params = [*actor.parameters(), *critic.parameters(), self.log_alpha]
+            self.optimizer = torch.optim.Adam(params, lr=self.hp.learning_rate, fused=True)
+            self.gradients = FlatGradients(params)
 
     def apply_losses(
         self,
@@ -241,13 +251,16 @@ class OffPolicyLearner:
         return values
 
     def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
+        """Networks and optimizers (an ``acting_only`` learner has no optimizer)."""
         parts: dict[str, nn.Module | torch.optim.Optimizer] = {
             "actor": self.actor,
             "critic": self.critic,
             "critic_target": self.critic_target,
-            "optimizer": self.optimizer,
         }
+        if not self.acting_only:
+            parts["optimizer"] = self.optimizer
         for name, signal in self.signals.items():
             parts[name] = signal
-            parts[f"{name}_optimizer"] = signal.optimizer
+            if not self.acting_only:
+                parts[f"{name}_optimizer"] = signal.optimizer
         return parts

@@ -63,8 +63,10 @@ class PPO:
         space: ActionSpace,
         seed: int = 0,
         max_batch: int = 1024,
+        acting_only: bool = False,
     ) -> None:
         self.settings = settings
+        self.acting_only = acting_only
         self.hp: PPOHyperparameters = settings.ppo()
         self.obs_size = obs_size
         self.space = space
@@ -72,7 +74,7 @@ class PPO:
         self.generator = torch.Generator().manual_seed(seed)
         net = settings.network_settings
         signals = settings.reward_signals
-        self.signals = make_reward_signals(signals, obs_size, space, seed)
+        self.signals = make_reward_signals(signals, obs_size, space, seed, acting_only)
         self.gammas = [signals.extrinsic.gamma] + [
             getattr(signals, name).gamma for name in self.signals
         ]
@@ -81,13 +83,14 @@ class PPO:
         ]
         torch.manual_seed(seed)
         self.network = ActorCritic(obs_size, space.size, space.discrete, len(self.gammas), net)
-        self.optimizer = torch.optim.Adam(
-            self.network.parameters(),
-            lr=self.hp.learning_rate,
-            eps=1e-5,
-            fused=True,
-        )
-        self.gradients = FlatGradients(list(self.network.parameters()))
+        if not acting_only:  # building the first optimizer alone imports torch._dynamo (~1 s)
+            self.optimizer = torch.optim.Adam(
+                self.network.parameters(),
+                lr=self.hp.learning_rate,
+                eps=1e-5,
+                fused=True,
+            )
+            self.gradients = FlatGradients(list(self.network.parameters()))
         self.policy = self.network.numpy_policy()
         self.log_std = self.network.log_std.detach().numpy()
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
@@ -366,13 +369,14 @@ class PPO:
 
     # -- checkpoints --------------------------------------------------------------------------
     def modules(self) -> dict[str, nn.Module | torch.optim.Optimizer]:
-        parts: dict[str, nn.Module | torch.optim.Optimizer] = {
-            "network": self.network,
-            "optimizer": self.optimizer,
-        }
+        """Networks and optimizers (an ``acting_only`` learner has no optimizer)."""
+        parts: dict[str, nn.Module | torch.optim.Optimizer] = {"network": self.network}
+        if not self.acting_only:
+            parts["optimizer"] = self.optimizer
         for name, signal in self.signals.items():
             parts[name] = signal
-            parts[f"{name}_optimizer"] = signal.optimizer
+            if not self.acting_only:
+                parts[f"{name}_optimizer"] = signal.optimizer
         return parts
 
 

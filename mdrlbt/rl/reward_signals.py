@@ -27,7 +27,12 @@ class Curiosity(nn.Module):
     """
 
     def __init__(
-        self, obs_size: int, space: ActionSpace, settings: CuriositySettings, seed: int
+        self,
+        obs_size: int,
+        space: ActionSpace,
+        settings: CuriositySettings,
+        seed: int,
+        acting_only: bool = False,
     ) -> None:
         super().__init__()
         torch.manual_seed(seed)
@@ -38,7 +43,8 @@ class Curiosity(nn.Module):
         self.encoder = nn.Sequential(mlp(obs_size, size, body), nn.ReLU())
         self.inverse = mlp(2 * size, space.size, body)
         self.forward_model = mlp(size + space.size, size, body)
-        self.optimizer = torch.optim.Adam(self.parameters(), lr=settings.learning_rate)
+        if not acting_only:
+            self.optimizer = torch.optim.Adam(self.parameters(), lr=settings.learning_rate)
 
     def _action_input(self, actions: torch.Tensor) -> torch.Tensor:
         if self.space.discrete:
@@ -79,7 +85,14 @@ class RandomNetworkDistillation(nn.Module):
     divided by a running std of these rewards so its scale stays stable over training.
     """
 
-    def __init__(self, obs_size: int, space: ActionSpace, settings: RNDSettings, seed: int):
+    def __init__(
+        self,
+        obs_size: int,
+        space: ActionSpace,
+        settings: RNDSettings,
+        seed: int,
+        acting_only: bool = False,
+    ) -> None:
         super().__init__()
         torch.manual_seed(seed)
         body = NetworkSettings(hidden_units=settings.encoding_size, num_layers=2)
@@ -87,7 +100,10 @@ class RandomNetworkDistillation(nn.Module):
         self.target = mlp(obs_size, settings.encoding_size, body)
         self.predictor = mlp(obs_size, settings.encoding_size, body)
         self.target.requires_grad_(False)
-        self.optimizer = torch.optim.Adam(self.predictor.parameters(), lr=settings.learning_rate)
+        if not acting_only:
+            self.optimizer = torch.optim.Adam(
+                self.predictor.parameters(), lr=settings.learning_rate
+            )
         self.reward_std = RunningScalarStd()
 
     def _errors(self, next_obs: torch.Tensor) -> torch.Tensor:
@@ -117,12 +133,15 @@ RewardSignal = Curiosity | RandomNetworkDistillation
 
 
 def make_reward_signals(
-    settings: RewardSignals, obs_size: int, space: ActionSpace, seed: int
+    settings: RewardSignals, obs_size: int, space: ActionSpace, seed: int, acting_only: bool = False
 ) -> dict[str, RewardSignal]:
-    """The intrinsic signals a brain asks for, by their settings name, in a fixed order."""
+    """The intrinsic signals a brain asks for, by their settings name, in a fixed order
+    (``acting_only``: without optimizers, for a learner that only acts)."""
     signals: dict[str, RewardSignal] = {}
     if settings.curiosity is not None:
-        signals["curiosity"] = Curiosity(obs_size, space, settings.curiosity, seed + 1)
+        curiosity = settings.curiosity
+        signals["curiosity"] = Curiosity(obs_size, space, curiosity, seed + 1, acting_only)
     if settings.rnd is not None:
-        signals["rnd"] = RandomNetworkDistillation(obs_size, space, settings.rnd, seed + 2)
+        rnd = settings.rnd
+        signals["rnd"] = RandomNetworkDistillation(obs_size, space, rnd, seed + 2, acting_only)
     return signals

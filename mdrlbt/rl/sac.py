@@ -25,11 +25,16 @@ from mdrlbt.rl.transitions import ActionSpace, Decision, Explanation
 
 class SAC(OffPolicyLearner):
     def __init__(
-        self, settings: BrainSettings, obs_size: int, space: ActionSpace, seed: int = 0
+        self,
+        settings: BrainSettings,
+        obs_size: int,
+        space: ActionSpace,
+        seed: int = 0,
+        acting_only: bool = False,
     ) -> None:
         if space.discrete:
             raise ValueError("SAC is for continuous actions; use DiscreteSAC for discrete ones")
-        super().__init__(settings, obs_size, space, seed)
+        super().__init__(settings, obs_size, space, seed, acting_only)
         net = settings.network_settings
         self.bind_actor_critic(
             SquashedGaussianActor(obs_size, space.size, net),

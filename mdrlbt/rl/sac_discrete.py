@@ -32,11 +32,16 @@ from mdrlbt.rl.transitions import ActionSpace, Decision, Explanation
 
 class DiscreteSAC(OffPolicyLearner):
     def __init__(
-        self, settings: BrainSettings, obs_size: int, space: ActionSpace, seed: int = 0
+        self,
+        settings: BrainSettings,
+        obs_size: int,
+        space: ActionSpace,
+        seed: int = 0,
+        acting_only: bool = False,
     ) -> None:
         if not space.discrete:
             raise ValueError("DiscreteSAC is for discrete actions; use SAC for continuous ones")
-        super().__init__(settings, obs_size, space, seed)
+        super().__init__(settings, obs_size, space, seed, acting_only)
         net = settings.network_settings
         self.bind_actor_critic(
             mlp(obs_size, space.size, net, out_gain=0.01), TwinCritic(obs_size, space.size, net)

@@ -278,7 +278,9 @@ def _start(
     def learners(brain: Brain) -> LearnerFactory:
         if isinstance(mode, Acting) and mode.checkpoint is None:
             return mode.without_learners(brain)
-        return learner_factory(brain.settings, seed + 1000 * order[brain.name])
+        # a brain that acts from a checkpoint builds no optimizer (nor restores one)
+        acting_only = isinstance(mode, Acting)
+        return learner_factory(brain.settings, seed + 1000 * order[brain.name], acting_only)
 
     trees = [make_tree(copy) for copy in range(n_envs)]
     attach_brains(runtime, trees, learners, action_out)

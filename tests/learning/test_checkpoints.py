@@ -87,6 +87,28 @@ def test_round_trip_restores_outputs_and_optimizer_state(settings, tmp_path: Pat
     assert (restored.steps, restored.updates) == (source.steps, source.updates)
 
 
+@pytest.mark.parametrize("settings", [SETTINGS, SAC_SETTINGS], ids=["ppo", "discrete_sac"])
+def test_an_acting_only_learner_acts_as_the_saved_one_without_optimizers(
+    settings, tmp_path: Path
+) -> None:
+    source = _trained(settings, seed=0, steps=128)
+    path = save_checkpoint_of(source, tmp_path / "brain.pt")
+    acting = make_learner(settings, 4, CARTPOLE, acting_only=True)
+    restore_brains(read_checkpoint(path), _brains(acting), path, with_buffers=False)
+    assert not any(isinstance(p, torch.optim.Optimizer) for p in acting.modules().values())
+    assert set(acting.modules()) == {
+        name for name, p in source.modules().items() if isinstance(p, torch.nn.Module)
+    }
+    for deterministic in (True, False):
+        expected = source.act(PROBE, deterministic=deterministic)
+        got = acting.act(PROBE, deterministic=deterministic)
+        np.testing.assert_array_equal(got.actions, expected.actions)
+        np.testing.assert_array_equal(got.log_probs, expected.log_probs)
+    assert acting.inference_policy().layers[0][0].tolist() == (
+        source.inference_policy().layers[0][0].tolist()
+    )
+
+
 def test_training_continues_identically_after_a_reload(tmp_path: Path) -> None:
     uninterrupted = _trained(SETTINGS, seed=3, steps=128)
     train(uninterrupted, make_vector_env("CartPole-v1", 4), 128, seed=4)
