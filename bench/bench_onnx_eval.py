@@ -80,7 +80,7 @@ def acting_alone(run: Path, batch: int, calls: int = 2000) -> list[str]:
     lines = []
     for name, brain in load_brains(run).brains.items():
         learner = brain.learner
-        onnx = OnnxPolicy(brain_model(name, brain, run.name).SerializeToString())
+        onnx = OnnxPolicy(brain_model(name, brain, run.name))
         policy = learner.inference_policy()
         rng = np.random.default_rng(0)
         shift = 0.0 if policy.normalization is None else policy.normalization.shift

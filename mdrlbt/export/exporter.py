@@ -3,9 +3,9 @@
 The run is loaded as evaluation loads it (its copy of the tree, its scenario, every brain
 restored from the checkpoint, one copy of the world), and each brain's learner describes
 its acting function (``inference_policy``), which becomes its ONNX file
-(``onnx_graph.build_model``). The folder then holds ``BRAIN.onnx`` per brain, ``tree.xml``
-(``tree_file``), ``manifest.json`` (``manifest``) and, for a scenario of the run's own,
-``scenario/`` (its task file and scene).
+(``onnx_graph.build_model``, checked by ``onnx.checker``). The folder then holds
+``BRAIN.onnx`` per brain, ``tree.xml`` (``tree_file``), ``manifest.json`` (``manifest``)
+and, for a scenario of the run's own, ``scenario/`` (its task file and scene).
 """
 
 from __future__ import annotations
@@ -57,9 +57,9 @@ def _copy_scenario(task_file: Path, out: Path) -> None:
     shutil.copyfile(task_file.parent / scene, target / scene)
 
 
-def brain_model(name: str, brain: Brain, run_name: str) -> Any:
-    """The ONNX model of one trained brain: what ``export`` writes as ``NAME.onnx`` and
-    what ``eval --backend onnx`` runs."""
+def brain_model(name: str, brain: Brain, run_name: str) -> bytes:
+    """The ONNX model of one trained brain, serialized: what ``export`` writes as
+    ``NAME.onnx`` (checked with ``onnx.checker``) and what ``eval --backend onnx`` runs."""
     return onnx_graph.build_model(
         brain.learner.inference_policy(),
         name,
@@ -91,7 +91,9 @@ def export_run(run_dir: Path, out: Path, checkpoint: Path | None = None) -> Expo
                 f"its network takes {policy.obs_size}"
             )
         path = out / brain_file_name(name)
-        path.write_bytes(brain_model(name, brain, run_dir.name).SerializeToString())
+        model = brain_model(name, brain, run_dir.name)
+        onnx_graph.check(model)
+        path.write_bytes(model)
         files.append(path)
         brains[name] = {
             "file": path.name,

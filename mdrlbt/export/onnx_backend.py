@@ -4,7 +4,7 @@ episodes, the same per-episode noise for ``--stochastic``; only the acting diffe
 
 - a training run (``onnx_acting``): each brain's model is the very one ``mdrlbt export``
   writes for it (``exporter.brain_model``), built from its learner as the checkpoint
-  restores it, so this needs torch;
+  restores it (without optimizers), so this needs torch, but not the onnx package;
 - an exported folder (``prepare_exported``): each brain's ``.onnx`` file as the manifest
   names it, and the folder's own tree; no learner is built and torch is never imported
   (numpy, onnx to read the files, onnxruntime to run them).
@@ -27,7 +27,7 @@ def onnx_acting(run_dir: str | Path) -> ActingFactory:
     run_name = Path(run_dir).name
 
     def acting(name: str, brain: Any) -> OnnxPolicy:
-        return OnnxPolicy(brain_model(name, brain, run_name).SerializeToString())
+        return OnnxPolicy(brain_model(name, brain, run_name))
 
     return acting
 

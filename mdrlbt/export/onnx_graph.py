@@ -23,7 +23,8 @@ SAC (ML-Agents writes its SAC's unsquashed mean there) and the mean clipped to [
 PPO (where ML-Agents writes ``clip(x, -3, 3) / 3``): the values the world receives. Samples
 come from the graph's own ``Multinomial`` and ``RandomNormalLike``, as in ML-Agents' files.
 
-The graph is built with ``onnx.helper`` rather than traced by torch's exporter: the acting
+The graph is written node by node (``onnx_proto``: the bytes ``onnx.helper`` would give,
+without importing the onnx package) rather than traced by torch's exporter: the acting
 functions are a few numpy expressions (torch does not run them: PPO and SAC act through a
 numpy mirror of their weights), torch 2.13's exporter writes opset 18 and up through
 dynamo (opset 9 only through its deprecated TorchScript path) and adds shape-juggling nodes,
@@ -35,6 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mdrlbt.export import onnx_proto
 from mdrlbt.rl.inference import Head, InferencePolicy
 from mdrlbt.rl.numpy_sampling import LOG_STD_MAX, LOG_STD_MIN, MASKED_LOGIT
 
@@ -89,25 +91,22 @@ def output_names(discrete: bool) -> list[str]:
 
 
 class _Graph:
-    """Nodes and initializers under construction, with fresh names."""
+    """Nodes and initializers under construction (serialized), with fresh names."""
 
     def __init__(self) -> None:
-        from onnx import helper, numpy_helper
-
-        self.helper, self.numpy_helper = helper, numpy_helper
-        self.nodes: list = []
-        self.initializers: list = []
+        self.nodes: list[bytes] = []
+        self.initializers: list[bytes] = []
         self._count = 0
 
     def constant(self, name: str, value: np.ndarray) -> str:
-        self.initializers.append(self.numpy_helper.from_array(np.asarray(value), name))
+        self.initializers.append(onnx_proto.tensor(name, np.asarray(value)))
         return name
 
-    def node(self, op: str, inputs: list[str], output: str | None = None, **attrs: object) -> str:
+    def node(self, op: str, inputs: list[str], output: str | None = None, **attrs: float) -> str:
         if output is None:
             self._count += 1
             output = f"{op.lower()}_{self._count}"
-        self.nodes.append(self.helper.make_node(op, inputs, [output], **attrs))
+        self.nodes.append(onnx_proto.node(op, inputs, [output], **attrs))
         return output
 
 
@@ -188,68 +187,49 @@ def _continuous_head(
 
 def build_model(
     policy: InferencePolicy, name: str, doc: str = "", metadata: dict[str, str] | None = None
-) -> object:
-    """The ``onnx.ModelProto`` of ``policy`` (checked with ``onnx.checker``), with
-    ``metadata`` among its metadata entries."""
-    import onnx
-    from onnx import TensorProto, helper
-
+) -> bytes:
+    """The serialized ``onnx.ModelProto`` of ``policy``, with ``metadata`` among its metadata
+    entries (``check`` checks it with the onnx package)."""
+    float_, int64 = onnx_proto.TENSOR_FLOAT, onnx_proto.TENSOR_INT64
     graph = _Graph()
     out, raw_log_std = _body(graph, policy)
     size = policy.action_size
-    inputs = [
-        helper.make_tensor_value_info(OBSERVATIONS, TensorProto.FLOAT, [BATCH, policy.obs_size])
-    ]
+    inputs = [onnx_proto.tensor_value_info(OBSERVATIONS, float_, [BATCH, policy.obs_size])]
     graph.constant(VERSION_NUMBER, np.float32([MODEL_EXPORT_VERSION]))
     graph.constant(MEMORY_SIZE, np.float32([0]))
     if policy.discrete:
-        inputs.append(helper.make_tensor_value_info(ACTION_MASKS, TensorProto.FLOAT, [BATCH, size]))
+        inputs.append(onnx_proto.tensor_value_info(ACTION_MASKS, float_, [BATCH, size]))
         _discrete_head(graph, out)
         graph.constant(DISCRETE_SHAPE, np.float32([[size]]))
         shapes = {
-            DISCRETE_ACTIONS: (TensorProto.INT64, [BATCH, 1]),
-            DISCRETE_SHAPE: (TensorProto.FLOAT, [1, 1]),
-            DETERMINISTIC_DISCRETE: (TensorProto.INT64, [BATCH, 1]),
+            DISCRETE_ACTIONS: (int64, [BATCH, 1]),
+            DISCRETE_SHAPE: (float_, [1, 1]),
+            DETERMINISTIC_DISCRETE: (int64, [BATCH, 1]),
         }
     else:
         _continuous_head(graph, policy, out, raw_log_std)
         graph.constant(CONTINUOUS_SHAPE, np.float32([size]))
         shapes = {
-            CONTINUOUS_ACTIONS: (TensorProto.FLOAT, [BATCH, size]),
-            CONTINUOUS_SHAPE: (TensorProto.FLOAT, [1]),
-            DETERMINISTIC_CONTINUOUS: (TensorProto.FLOAT, [BATCH, size]),
+            CONTINUOUS_ACTIONS: (float_, [BATCH, size]),
+            CONTINUOUS_SHAPE: (float_, [1]),
+            DETERMINISTIC_CONTINUOUS: (float_, [BATCH, size]),
         }
-    shapes[VERSION_NUMBER] = (TensorProto.FLOAT, [1])
-    shapes[MEMORY_SIZE] = (TensorProto.FLOAT, [1])
+    shapes[VERSION_NUMBER] = (float_, [1])
+    shapes[MEMORY_SIZE] = (float_, [1])
     outputs = [
-        helper.make_tensor_value_info(output, *shapes[output])
+        onnx_proto.tensor_value_info(output, *shapes[output])
         for output in output_names(policy.discrete)
     ]
-    body = helper.make_graph(graph.nodes, name, inputs, outputs, graph.initializers)
-    model = helper.make_model(
-        body,
-        producer_name="mdrlbt",
-        opset_imports=[helper.make_opsetid("", OPSET)],
-        doc_string=doc,
-    )
-    model.ir_version = IR_VERSION
-    helper.set_model_props(model, {HEAD_KEY: policy.head.value, **(metadata or {})})
+    body = onnx_proto.graph(graph.nodes, name, inputs, outputs, graph.initializers)
+    props = {HEAD_KEY: policy.head.value, **(metadata or {})}
+    return onnx_proto.model(body, IR_VERSION, OPSET, "mdrlbt", doc, props)
+
+
+def check(model: bytes) -> None:
+    """``onnx.checker.check_model`` on a serialized model (imports the onnx package, ~1 s)."""
+    import onnx
+
     onnx.checker.check_model(model)
-    return model
-
-
-def _varint(value: int) -> bytes:
-    out = bytearray()
-    while True:
-        low, value = value & 0x7F, value >> 7
-        out.append(low | (0x80 if value else 0))
-        if not value:
-            return bytes(out)
-
-
-def _field(number: int, payload: bytes) -> bytes:
-    """One length-delimited protobuf field (wire type 2)."""
-    return _varint(number << 3 | 2) + _varint(len(payload)) + payload
 
 
 _MODEL_GRAPH, _GRAPH_OUTPUT = 7, 12
@@ -264,9 +244,13 @@ def with_outputs(model: bytes, names: list[str]) -> bytes:
     of any shape), without the onnx package: protobuf merges a message field that appears
     twice, so a second ``graph`` field holding only the new outputs appends them to the
     graph's outputs."""
-    value_type = _field(_TYPE_TENSOR, _FLOAT_ELEM_TYPE)
+    value_type = onnx_proto.field(_TYPE_TENSOR, _FLOAT_ELEM_TYPE)
     outputs = b"".join(
-        _field(_GRAPH_OUTPUT, _field(_VALUE_NAME, name.encode()) + _field(_VALUE_TYPE, value_type))
+        onnx_proto.field(
+            _GRAPH_OUTPUT,
+            onnx_proto.field(_VALUE_NAME, name.encode())
+            + onnx_proto.field(_VALUE_TYPE, value_type),
+        )
         for name in names
     )
-    return model + _field(_MODEL_GRAPH, outputs)
+    return model + onnx_proto.field(_MODEL_GRAPH, outputs)

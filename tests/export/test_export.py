@@ -114,6 +114,14 @@ def test_outputs_are_added_to_the_serialized_model_as_onnx_adds_them(exported) -
 
 
 @pytest.mark.parametrize(("run", "brain"), BRAINS, ids=lambda v: v)
+def test_the_file_is_what_protobuf_writes_for_its_model(run: str, brain: str, exported) -> None:
+    # written without the onnx package (onnx_proto): read back and written again by protobuf,
+    # it is the same bytes, every field in protobuf's order and encoding
+    written = (exported["out"][run] / f"{brain}.onnx").read_bytes()
+    assert onnx.load_model_from_string(written).SerializeToString() == written
+
+
+@pytest.mark.parametrize(("run", "brain"), BRAINS, ids=lambda v: v)
 def test_the_graph_has_ml_agents_layout(run: str, brain: str, exported) -> None:
     model = onnx.load(str(exported["out"][run] / f"{brain}.onnx"))
     manifest = json.loads((exported["out"][run] / "manifest.json").read_text("utf-8"))
