@@ -36,7 +36,7 @@ from mdrlbt.learning.transitions import (
     StagedTransitions,
     StepRewards,
 )
-from mdrlbt.rl.transitions import Decision
+from mdrlbt.rl.transitions import Decision, Transitions
 
 if TYPE_CHECKING:
     from mdrlbt.rl.driver import Learner
@@ -343,6 +343,12 @@ class Brain:
         batch = self.staging.take()
         if batch is None:
             return
+        self.learn_from(batch)
+
+    def learn_from(self, batch: Transitions) -> None:
+        """The learner records ``batch`` and updates when its buffer is ready (a rollout
+        worker's transitions reach the driver's learner here too)."""
+        assert self.learner is not None
         self.learner.record(batch)
         if self.learner.ready():
             self.updates.append(self.learner.update())

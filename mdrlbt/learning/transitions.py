@@ -153,11 +153,19 @@ class OpenTransitions:
 
     def take_mean_return(self) -> float | None:
         """Mean return of the options that ended since the last call."""
-        if self._returns_count == 0:
-            return None
-        mean = self._returns_sum / self._returns_count
+        total, count = self.take_returns()
+        return None if count == 0 else total / count
+
+    def take_returns(self) -> tuple[float, int]:
+        """Sum and count of the returns of the options that ended since the last call."""
+        taken = (self._returns_sum, self._returns_count)
         self._returns_sum, self._returns_count = 0.0, 0
-        return mean
+        return taken
+
+    def add_returns(self, total: float, count: int) -> None:
+        """Options that ended elsewhere (a rollout worker's) count towards the mean."""
+        self._returns_sum += total
+        self._returns_count += count
 
 
 class StagedTransitions(TransitionStore):

@@ -13,6 +13,11 @@ buffer) and the world's episode count (its only random state), then restarts eve
 so it continues exactly as the uninterrupted run continued after that checkpoint (a replay
 buffer is restored only with ``save_replay_buffer``). Ctrl-C is caught between steps and
 writes a checkpoint.
+
+Where the transitions come from is a ``Collector``: this process's episode loop
+(``LocalCollector``, one control step per call), or rollout workers on a Ray cluster
+(``mdrlbt.cluster.ray_training``), whose transitions reach the same learners. The rest of a
+run (its directory, checkpoints, resuming, metrics) is the same for both.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -36,6 +42,7 @@ from mdrlbt.learning.checkpoints import (
 from mdrlbt.package_data import trees_dir
 from mdrlbt.rl.errors import CheckpointError
 from mdrlbt.run.budget import budget_warnings
+from mdrlbt.run.episodes import EpisodeLoop, EpisodeResults
 from mdrlbt.run.prepare import Learning, PreparedRun, prepare
 from mdrlbt.training.hints import BrainColumns, HintWatch
 from mdrlbt.training.init_from import initialise, parse_init_from
@@ -100,6 +107,68 @@ class RunResult:
     last_metrics: dict[str, float]
 
 
+class Collector(Protocol):
+    """Plays the run's copies and hands every closed transition to the run's learners (the
+    brains of the ``PreparedRun`` it was made for); counts the control steps."""
+
+    total_steps: int
+    """Control steps summed over every copy, as ``EpisodeLoop.total_steps``."""
+    config: dict[str, Any]
+    """What the run's config.json records besides (a cluster run's workers)."""
+
+    def collect(self, until: int) -> list[EpisodeResults]:
+        """Control steps of every copy, at most until ``total_steps`` reaches ``until``
+        (it may pass it by less than one step of every copy); the episodes that ended."""
+        ...
+
+    def sync(self) -> dict[str, Any]:
+        """A checkpoint: end every running episode (truncated; the transitions go to the
+        learners) and restart every copy; returns what the checkpoint keeps of the worlds."""
+        ...
+
+    def restore(self, state: dict[str, Any]) -> None:
+        """Go on from a checkpoint's trainer state (its steps and worlds); every copy starts
+        a new episode."""
+        ...
+
+    def close(self) -> None: ...
+
+
+class LocalCollector:
+    """The run's own episode loop, one control step of every copy per ``collect``."""
+
+    def __init__(self, prepared: PreparedRun) -> None:
+        self.loop: EpisodeLoop = prepared.loop
+        self.world = prepared.world
+        self.config: dict[str, Any] = {}
+
+    @property
+    def total_steps(self) -> int:
+        return self.loop.total_steps
+
+    def collect(self, until: int) -> list[EpisodeResults]:
+        results = self.loop.step()
+        return [] if results is None else [results]
+
+    def sync(self) -> dict[str, Any]:
+        everyone = np.arange(self.world.n_envs)
+        self.loop.end_episodes(everyone)
+        state = {"world": self.world.random_state()}
+        self.loop.begin_episodes(everyone)
+        return state
+
+    def restore(self, state: dict[str, Any]) -> None:
+        self.world.set_random_state(state["world"])
+        self.loop.total_steps = int(state["steps"])
+        self.loop.begin_episodes(np.arange(self.world.n_envs))
+
+    def close(self) -> None:
+        pass
+
+
+CollectorFactory = Callable[[PreparedRun], Collector]
+
+
 class _Stop:
     requested = False
 
@@ -138,6 +207,7 @@ def train(
     checkpoint: str | None = None,
     notice: Callable[[str], None] | None = None,
     warn_budget: bool | None = None,
+    collector: CollectorFactory = LocalCollector,
 ) -> RunResult:
     """Train until ``steps`` total control steps (a resumed run counts its earlier steps);
     ``None``: the run's own budget when resuming, else the largest ``max_steps`` a brain
@@ -151,6 +221,7 @@ def train(
     from its latest checkpoint (or ``checkpoint``: a step or a file among the run's). Lines
     for the user (where brains start from, budget warnings, superseded checkpoints) go to
     ``notice``; budget warnings only when ``warn_budget`` (default: ``steps`` was given).
+    ``collector`` makes what plays the copies (default: this process's episode loop).
     Raises ``DiagnosticError`` for a bad tree, ``RunDirError`` for a run directory that
     cannot be used, ``CheckpointError`` for a checkpoint that cannot be read.
     """
@@ -184,18 +255,43 @@ def train(
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
         checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
-    loop = prepared.loop
+    playing = collector(prepared)
+    try:
+        return _run(prepared, playing, run_dir, steps, checkpoint_every, log_every, resume_from,
+                    replace_old, tree_path, sources, seed, n_envs, say, progress)  # fmt: skip
+    finally:
+        playing.close()
+
+
+def _run(
+    prepared: PreparedRun,
+    collector: Collector,
+    run_dir: Path,
+    steps: int,
+    checkpoint_every: int,
+    log_every: int,
+    resume_from: Path | None,
+    replace_old: bool,
+    tree_path: Path,
+    sources: list,
+    seed: int,
+    n_envs: int,
+    say: Callable[[str], None],
+    progress: Callable[[Progress], None] | None,
+) -> RunResult:
+    """The run itself: start or resume it, collect and learn until ``steps``, logging and
+    writing checkpoints on the way."""
     episodes = 0
     if resume_from is not None:
-        episodes = _resume(prepared, resume_from)
-        if loop.total_steps >= steps:
+        episodes = _resume(prepared, collector, resume_from)
+        if collector.total_steps >= steps:
             raise RunDirError(
-                f"{run_dir} has already trained {loop.total_steps} steps; pass --steps "
-                f"above {loop.total_steps} to train it further"
+                f"{run_dir} has already trained {collector.total_steps} steps; pass --steps "
+                f"above {collector.total_steps} to train it further"
             )
-        for moved in supersede_later_checkpoints(run_dir, loop.total_steps):
+        for moved in supersede_later_checkpoints(run_dir, collector.total_steps):
             say(f"resume: later checkpoint moved to {moved}")
-        truncate_metrics(run_dir, loop.total_steps)
+        truncate_metrics(run_dir, collector.total_steps)
     else:
         for line in initialise(prepared.brains, tree_path, sources):  # reads before clearing
             say(line)
@@ -203,44 +299,43 @@ def train(
             clear_run_dir(run_dir)
         make_run_dir(run_dir)
         config = _config(prepared, seed, n_envs, checkpoint_every, log_every)
-        write_config(run_dir, tree_path, {**config, "steps": steps})
+        write_config(run_dir, tree_path, {**config, **collector.config, "steps": steps})
     metrics = MetricsLog(
-        run_dir, list(prepared.brains.values()), resume_from is not None, loop.total_steps
+        run_dir, list(prepared.brains.values()), resume_from is not None, collector.total_steps
     )
     tally = EpisodeTally(total=episodes)
     columns = [_columns(brain) for brain in metrics.brains]
-    watch = HintWatch(columns, steps, loop.total_steps, metrics.history)
-    next_log = (loop.total_steps // log_every + 1) * log_every
-    next_checkpoint = (loop.total_steps // checkpoint_every + 1) * checkpoint_every
+    watch = HintWatch(columns, steps, collector.total_steps, metrics.history)
+    next_log = (collector.total_steps // log_every + 1) * log_every
+    next_checkpoint = (collector.total_steps // checkpoint_every + 1) * checkpoint_every
     row: dict[str, float] = {}
     last: Path | None = None
-    started = loop.total_steps
+    started = collector.total_steps
     with _catch_interrupt() as stop:
-        while loop.total_steps < steps and not stop.requested:
-            results = loop.step()
-            if results is not None:
+        while collector.total_steps < steps and not stop.requested:
+            for results in collector.collect(min(next_log, next_checkpoint, steps)):
                 tally.add(results)
-            if loop.total_steps >= next_log:
+            if collector.total_steps >= next_log:
                 next_log += log_every
-                row = metrics.write(loop.total_steps, tally)
+                row = metrics.write(collector.total_steps, tally)
                 hints = watch.observe(row)
-                metrics.write_hints(loop.total_steps, hints)
+                metrics.write_hints(collector.total_steps, hints)
                 if progress is not None:
                     progress(_progress(row, steps, metrics.brains, hints))
-            if loop.total_steps >= next_checkpoint:
+            if collector.total_steps >= next_checkpoint:
                 next_checkpoint += checkpoint_every
-                last = _checkpoint(prepared, run_dir, tally.total)
+                last = _checkpoint(prepared, collector, run_dir, tally.total)
     logged = row["steps"] if row else started
-    if loop.total_steps > logged:
-        row = metrics.write(loop.total_steps, tally)
+    if collector.total_steps > logged:
+        row = metrics.write(collector.total_steps, tally)
         hints = watch.observe(row)
-        metrics.write_hints(loop.total_steps, hints)
+        metrics.write_hints(collector.total_steps, hints)
         if progress is not None:
             progress(_progress(row, steps, metrics.brains, hints))
-    if last is None or last != checkpoint_path(run_dir, loop.total_steps):
-        last = _checkpoint(prepared, run_dir, tally.total)
+    if last is None or last != checkpoint_path(run_dir, collector.total_steps):
+        last = _checkpoint(prepared, collector, run_dir, tally.total)
     metrics.close()
-    return RunResult(run_dir, loop.total_steps, tally.total, last, stop.requested, row)
+    return RunResult(run_dir, collector.total_steps, tally.total, last, stop.requested, row)
 
 
 def _progress(row: dict[str, float], total: int, brains: list[Brain], hints: list[str]) -> Progress:
@@ -292,36 +387,26 @@ def _config(prepared: PreparedRun, seed: int, n_envs: int, every: int, log: int)
     }
 
 
-def _checkpoint(prepared: PreparedRun, run_dir: Path, episodes: int) -> Path:
-    loop, world = prepared.loop, prepared.world
-    everyone = np.arange(world.n_envs)
-    loop.end_episodes(everyone)
-    state = {
-        "steps": loop.total_steps,
-        "episodes": episodes,
-        "world": world.random_state(),
-    }
-    path = checkpoint_path(run_dir, loop.total_steps)
+def _checkpoint(prepared: PreparedRun, collector: Collector, run_dir: Path, episodes: int) -> Path:
+    steps = collector.total_steps
+    state = {"steps": steps, "episodes": episodes, **collector.sync()}
+    path = checkpoint_path(run_dir, steps)
     save_checkpoint(path, prepared.brains, state)
-    loop.begin_episodes(everyone)
     return path
 
 
-def _resume(prepared: PreparedRun, path: Path) -> int:
+def _resume(prepared: PreparedRun, collector: Collector, path: Path) -> int:
     payload = read_checkpoint(path)
     restore_brains(payload, prepared.brains, path, with_buffers=True)
     state = trainer_state(payload)
-    loop = prepared.loop
     if "world" not in state and "world_rng" in state:
         raise CheckpointError(
             path, "was written before episodes were seeded one by one; train the run afresh"
         )
     try:
-        prepared.world.set_random_state(state["world"])
-        loop.total_steps = int(state["steps"])
+        collector.restore(state)
     except (KeyError, TypeError, ValueError):
         raise CheckpointError(path, "has no trainer state (it was not written by train)") from None
-    loop.begin_episodes(np.arange(prepared.world.n_envs))
     return int(state.get("episodes", 0))
 
 
