@@ -16,11 +16,11 @@ resumes it from its latest checkpoint, as a local run started again does.
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Callable
 from typing import Any
 
+from mdrlbt.cluster.worker_threads import use_threads
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import (
     FinishedUnit,
@@ -42,12 +42,7 @@ def run_unit(
 ) -> tuple[RowOutcome, FinishedUnit | None]:
     """One unit, on a worker: its progress lines go to the worker's stderr (Ray shows them
     on the driver's)."""
-    from mdrlbt.sim.world import SIM_THREADS_VARIABLE
-
-    os.environ[SIM_THREADS_VARIABLE] = str(cpus)
-    from mdrlbt.rl.threads import limit_blas_threads
-
-    limit_blas_threads()  # torch's threads are pinned where a learner is built
+    use_threads(cpus)
 
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from mdrlbt.cluster.connection import ClusterError
+from mdrlbt.cluster.worker_threads import use_threads
 from mdrlbt.evaluation import copies_for
 from mdrlbt.run.episodes import EpisodeLog
 
@@ -63,12 +64,7 @@ class ShardEvaluator:
     """A worker: plays shards of one evaluation in its own world (made as a Ray actor)."""
 
     def __init__(self, target: EvalTarget, sim_threads: int) -> None:
-        from mdrlbt.sim.world import SIM_THREADS_VARIABLE
-
-        os.environ[SIM_THREADS_VARIABLE] = str(sim_threads)
-        from mdrlbt.rl.threads import limit_blas_threads
-
-        limit_blas_threads()  # torch's threads are pinned where a learner is built
+        use_threads(sim_threads)
         self.target = target
         self._runs: dict[int, Any] = {}
 
