@@ -164,11 +164,29 @@ def train_command(
             "BRAIN from RUN's brain SOURCE. Repeatable.",
         ),
     ] = None,
+    ray: Annotated[
+        str | None,
+        typer.Option(
+            "--ray",
+            metavar="ADDRESS",
+            help="Collect on a Ray cluster: auto (the one this machine joined), HOST:PORT (its "
+            "head), or local (a Ray instance for this command alone); the learners stay here. "
+            "Needs the ray extra.",
+        ),
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(
+            "--workers",
+            help="With --ray: rollout workers sharing the --envs copies (default 2).",
+        ),
+    ] = None,
 ) -> None:
     """Train the learning nodes of TREE; checkpoints and metrics.csv go to the run directory.
 
     Exit codes: 0 trained, 1 internal error or diverged, 2 bad input, 130 interrupted
     (Ctrl-C: the checkpoint is written first)."""
+    from mdrlbt.cluster import ClusterError  # imports no ray
     from mdrlbt.dsl.diagnostics import DiagnosticError
     from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
     from mdrlbt.training import DEFAULT_TREE, RunDirError, train
@@ -184,6 +202,10 @@ def train_command(
             "--checkpoint chooses where --resume continues (a new run starts brains from "
             "another run with --init-from)"
         )
+    if workers is not None and ray is None:
+        _fail("--workers shares the copies over Ray workers; give --ray ADDRESS too")
+    if workers is not None and workers < 1:
+        _fail(f"--workers {workers}: give at least 1 rollout worker")
     if run_dir is None:
         run_dir = DEFAULT_RUN_DIR if tree is None else RUNS_DIR / tree.stem
     if resume and (envs is not None or seed is not None):
@@ -201,6 +223,7 @@ def train_command(
     if quick:
         steps = QUICK_STEPS
     view = ProgressView()
+    cluster = _Cluster(ray, 2 if workers is None else workers)
     try:
         result = train(
             tree if resume or tree is not None else DEFAULT_TREE,
@@ -215,15 +238,19 @@ def train_command(
             checkpoint=checkpoint,
             notice=lambda line: typer.echo(f"mdrlbt train: {line}", err=True),
             warn_budget=not quick and not resume and steps is not None,
+            **cluster.collector(),
         )
     except DiagnosticError as error:
         exit_invalid(error.diagnostics)
     except (RunDirError, CheckpointError) as error:
         _fail(str(error))
+    except ClusterError as error:
+        _fail(str(error))
     except TrainingDiverged as error:
         _fail(str(error), exit_codes.FAILED)
     finally:
         view.close()
+        cluster.close()
     score = _number(result.last_metrics.get("score_mean", math.nan), 1)
     stopped = " (interrupted)" if result.interrupted else ""
     typer.echo(
@@ -234,6 +261,34 @@ def train_command(
         typer.echo(f"continue it with: mdrlbt train --resume --run-dir {result.run_dir}")
         raise typer.Exit(exit_codes.INTERRUPTED)
     typer.echo(f"evaluate it with: mdrlbt eval {result.run_dir}")
+
+
+class _Cluster:
+    """``--ray``: the cluster the rollout workers run on (nothing, and ray never imported,
+    without it)."""
+
+    def __init__(self, address: str | None, workers: int) -> None:
+        self.address = address
+        self.workers = workers
+
+    def collector(self) -> dict:
+        """``train``'s ``collector`` argument: rollout workers on the cluster (none locally)."""
+        if self.address is None:
+            return {}
+        from mdrlbt.cluster import ClusterError, connect
+        from mdrlbt.cluster.ray_training import collector_on
+
+        try:
+            ray = connect(self.address, num_cpus=self.workers)
+        except ClusterError as error:
+            _fail(str(error))
+        return {"collector": collector_on(ray, self.workers)}
+
+    def close(self) -> None:
+        if self.address is not None:
+            from mdrlbt.cluster.connection import disconnect
+
+            disconnect()
 
 
 def register(app: typer.Typer) -> None:

@@ -6,6 +6,9 @@ counters, the torch generator, and its buffer when asked (a rollout buffer alway
 buffer when ``save_replay_buffer`` is set, as in ML-Agents). ``load_learner_state`` puts it
 back, and names the first part or tensor that does not fit. The checkpoint file of a run
 (every brain plus the trainer's state) is ``mdrlbt.learning.checkpoints``.
+
+``acting_state`` is the part ``act`` reads (the policy's weights and the normalizer): what a
+rollout worker is sent before each round of collecting (``load_acting_state``).
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ import torch
 from mdrlbt.rl.errors import CheckpointError
 
 COUNTERS = ("steps", "updates", "steps_since_update")
+ACTING_MODULES = ("network", "actor")
+"""The modules ``act`` runs: PPO's actor-critic network (one module with its value heads),
+SAC's actor; critics, targets, optimizers and reward signals only learn."""
 BUFFER_COLUMNS = (
     "stamp",
     "following",
@@ -126,3 +132,21 @@ def _load_buffer(buffer: Any, state: dict[str, Any]) -> None:
         buffer.cursor = int(state["cursor"])
     if "row_bounds" in state:
         buffer.row_bounds = list(state["row_bounds"])
+
+
+def acting_state(learner: Any) -> dict[str, Any]:
+    """The weights and the normalizer that ``learner.act`` uses, as tensors."""
+    modules = learner.modules()
+    return {
+        "modules": {name: modules[name].state_dict() for name in ACTING_MODULES if name in modules},
+        "normalizer": learner.normalizer.state_dict(),
+    }
+
+
+def load_acting_state(learner: Any, state: dict[str, Any]) -> None:
+    """Act from ``state`` (``acting_state`` of a learner of the same brain). The weights are
+    written in place, so the numpy views ``act`` reads stay current."""
+    modules = learner.modules()
+    for name, weights in state["modules"].items():
+        modules[name].load_state_dict(weights)
+    learner.normalizer.load_state_dict(state["normalizer"])

@@ -105,3 +105,47 @@ class Transitions:
                 )
         if np.any(self.steps < 1):
             raise TransitionError("transitions.steps must be >= 1 (control steps spanned)")
+
+
+@dataclass(frozen=True)
+class PackedTransitions:
+    """Batches in one: every column concatenated, ``bounds[i]`` to ``bounds[i + 1]`` the rows
+    of batch ``i`` (what a rollout worker sends: a few arrays, not one per batch)."""
+
+    rows: Transitions
+    bounds: np.ndarray
+
+    @staticmethod
+    def of(batches: list[Transitions], action_count: int) -> PackedTransitions:
+        """``batches`` packed; masks missing from some batches read all allowed."""
+        bounds = np.cumsum([0, *(len(batch) for batch in batches)])
+        columns = {}
+        for name in Transitions.__dataclass_fields__:
+            values = [getattr(batch, name) for batch in batches]
+            if all(value is None for value in values):
+                columns[name] = None
+                continue
+            if any(value is None for value in values):  # only masks may be left out
+                values = [
+                    np.ones((len(batch), action_count), dtype=bool) if value is None else value
+                    for batch, value in zip(batches, values, strict=True)
+                ]
+            columns[name] = np.concatenate(values)
+        return PackedTransitions(Transitions(**columns), bounds)
+
+    def batches(self, slot_offset: int = 0) -> list[Transitions]:
+        """The batches again, in order, their slots moved by ``slot_offset``."""
+        rows = self.rows
+        found = []
+        for start, end in zip(self.bounds[:-1].tolist(), self.bounds[1:].tolist(), strict=True):
+            part = {
+                name: None if value is None else value[start:end]
+                for name, value in vars(rows).items()
+            }
+            part["slots"] = part["slots"] + slot_offset
+            found.append(Transitions(**part))
+        return found
+
+    @property
+    def nbytes(self) -> int:
+        return sum(value.nbytes for value in vars(self.rows).values() if value is not None)
