@@ -24,8 +24,17 @@ PPO training rests on: for ``trees/exp1_bt_ppo.yaml`` at 32 copies, the seconds 
 update of a full buffer against the seconds the copies take to collect it, and the bytes of
 the weights and of a buffer of transitions.
 
-Run: ``python bench/bench_ray.py [--episodes E] [--workers W] [--rounds R] [--ray ADDRESS]``
-or ``python bench/bench_ray.py --learner [--rounds R]``.
+With ``--train`` it measures training instead: ``training.train`` of ``--train-tree``
+(``trees/exp1_bt_ppo.yaml``) for ``--steps`` steps on ``--train-envs`` copies (32),
+locally and with ``--workers`` rollout workers on the cluster (``train --ray``), in
+alternating rounds, each into a fresh run directory. It prints steps per second of the whole
+call (preparing the run, starting the workers, checkpoints, metrics) and of the training
+loop alone (from the moment the workers are ready), the updates each side made, and the
+bytes one round sends: the weights out to each worker, the transitions back from all.
+
+Run: ``python bench/bench_ray.py [--episodes E] [--workers W] [--rounds R] [--ray ADDRESS]``,
+``python bench/bench_ray.py --learner [--rounds R]`` or
+``python bench/bench_ray.py --train [--steps S] [--train-envs N] [--workers W] [--rounds R]``.
 """
 
 from __future__ import annotations
@@ -45,6 +54,7 @@ from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.world import World
 
 TREE = str(Path(__file__).resolve().parents[1] / "trees" / "exp1_bt.yaml")
+TREE_PPO = Path(__file__).resolve().parents[1] / "trees" / "exp1_bt_ppo.yaml"
 
 
 def control_period(scenario: str) -> float:
@@ -82,6 +92,88 @@ def learner_figures(rounds: int) -> None:
     print(f"one update of it          : {statistics.median(update):10.2f} s (median)")
 
 
+def train_figures(args: argparse.Namespace) -> None:
+    """``train`` locally against ``train --ray --workers W``, alternating rounds."""
+    import tempfile
+
+    from mdrlbt.cluster.ray_training import collector_on
+    from mdrlbt.learning.checkpoints import read_checkpoint
+    from mdrlbt.rl.learner_state import acting_state
+    from mdrlbt.training import train
+    from mdrlbt.training.trainer import LocalCollector
+
+    ray = connect(args.ray, num_cpus=args.workers)
+    envs = args.train_envs
+    load_before = os.getloadavg()[0]
+    whole: dict[str, list[float]] = {"local": [], "ray": []}
+    loop: dict[str, list[float]] = {"local": [], "ray": []}
+    updates: dict[str, list[int]] = {"local": [], "ray": []}
+    back: list[int] = []
+    weights_bytes = 0
+    try:
+        for _ in range(args.rounds):
+            for side in ("local", "ray"):
+                ready: list[float] = []
+                rounds = collector_on(ray, args.workers, on_round=lambda c, r: back.append(
+                    sum(result.nbytes for result in r)))  # fmt: skip
+                make = LocalCollector if side == "local" else rounds
+
+                def timed(prepared, make=make, ready=ready):
+                    collector = make(prepared)
+                    ready.append(time.perf_counter())
+                    return collector
+
+                with tempfile.TemporaryDirectory() as folder:
+                    start = time.perf_counter()
+                    result = train(args.train_tree, args.steps, Path(folder) / "run",
+                                   n_envs=envs, collector=timed)  # fmt: skip
+                    end = time.perf_counter()
+                    payload = read_checkpoint(result.checkpoint)
+                whole[side].append(result.steps / (end - start))
+                loop[side].append(result.steps / (end - ready[0]))
+                updates[side].append(int(payload["brains"]["navigator"]["counters"]["updates"]))
+                if side == "ray" and not weights_bytes:
+                    weights_bytes = _acting_bytes(args.train_tree, envs, acting_state)
+    finally:
+        disconnect()
+    median = statistics.median
+    print(
+        f"{args.train_tree}: {args.steps:,} steps, {envs} copies, {args.workers} workers, "
+        f"{args.rounds} rounds (medians), cluster {args.ray}"
+    )
+    print(f"load average (1 min)      : {load_before:10.2f} before, {os.getloadavg()[0]:.2f} after")
+    for side, label in (("local", "local train"), ("ray", f"train --ray --workers {args.workers}")):
+        print(
+            f"{label:26}: {median(whole[side]):10,.0f} steps/s whole run, "
+            f"{median(loop[side]):,.0f} in the loop, updates {updates[side]}"
+        )
+    ratio_whole = median(whole["ray"]) / median(whole["local"])
+    ratio_loop = median(loop["ray"]) / median(loop["local"])
+    print(
+        f"ratio ray / local         : {ratio_whole:10.1%} whole run ({ratio_loop:.1%} in the loop)"
+    )
+    print(f"weights to each worker    : {weights_bytes:10,} bytes a round")
+    print(f"transitions back (all)    : {int(median(back)):10,} bytes a round (median)")
+    for side in ("local", "ray"):
+        print(f"rounds {side:19}: " + " ".join(f"{r:,.0f}" for r in whole[side]))
+
+
+def _acting_bytes(tree: str, envs: int, acting_state) -> int:
+    """Bytes of the tensors one round's weights hold (every brain's acting state)."""
+    import torch
+
+    from mdrlbt.run.prepare import Learning, prepare
+
+    run = prepare(tree, envs, 0, brains=Learning(10_000_000))
+    total = 0
+    for brain in run.brains.values():
+        state = acting_state(brain.learner)
+        parts = [*state["modules"].values(), state["normalizer"]]
+        total += sum(v.numel() * v.element_size() for part in parts for v in part.values()
+                     if isinstance(v, torch.Tensor))  # fmt: skip
+    return total
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--tree", default=TREE)
@@ -91,9 +183,16 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--ray", default="local", metavar="ADDRESS")
     parser.add_argument("--learner", action="store_true")
+    parser.add_argument("--train", action="store_true")
+    parser.add_argument("--train-tree", default=str(TREE_PPO))
+    parser.add_argument("--steps", type=int, default=60_000)
+    parser.add_argument("--train-envs", type=int, default=32)
     args = parser.parse_args()
     if args.learner:
         learner_figures(args.rounds)
+        return
+    if args.train:
+        train_figures(args)
         return
     ray = connect(args.ray, num_cpus=args.workers)
     target = EvalTarget(str(Path(args.tree).resolve()), 0, args.envs)

@@ -219,6 +219,14 @@ def train_command(
                     f"{option} cannot change on --resume (the run keeps the {option} "
                     f"{config.get(key)} it started with)"
                 )
+    copies = DEFAULT_N_ENVS if envs is None else envs
+    if ray is not None and workers is not None and not resume:
+        from mdrlbt.cluster.ray_training import check_workers
+
+        try:
+            check_workers(workers, copies)
+        except ClusterError as error:
+            _fail(str(error))
     quick = tree is None and steps is None and not resume
     if quick:
         steps = QUICK_STEPS
@@ -230,7 +238,7 @@ def train_command(
             steps,
             run_dir,
             seed=0 if seed is None else seed,
-            n_envs=DEFAULT_N_ENVS if envs is None else envs,
+            n_envs=copies,
             resume=resume,
             force=force,
             init_from=init_from or None,

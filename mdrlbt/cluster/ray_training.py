@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -67,6 +68,15 @@ def split_copies(n_envs: int, workers: int) -> list[int]:
     """The copies of each worker: ``n_envs`` in nearly equal parts, the first ones larger."""
     base, extra = divmod(n_envs, workers)
     return [base + (1 if index < extra else 0) for index in range(workers)]
+
+
+def check_workers(workers: int, n_envs: int) -> None:
+    """Every worker needs a copy of its own: ``ClusterError`` when there are too few."""
+    if workers > n_envs:
+        raise ClusterError(
+            f"--workers {workers} is more than the {n_envs} copies to share (--envs); "
+            f"give at most {n_envs} workers or more copies"
+        )
 
 
 class StagingLearner:
@@ -229,18 +239,14 @@ class RolloutCollector:
         on_submitted: SubmitWatch | None = None,
     ) -> None:
         n_envs = prepared.sim.n_envs
-        if workers > n_envs:
-            raise ClusterError(
-                f"--workers {workers} is more than the {n_envs} copies to share (--envs); "
-                f"give at most {n_envs} workers or more copies"
-            )
+        check_workers(workers, n_envs)
         self.ray = ray
         self.prepared = prepared
         self.brains = prepared.brains
-        self.target = TrainTarget(
-            str(prepared.doc.path), str(prepared.sim.world.task.path.resolve()),
-            int(prepared.budget or 0),
-        )  # fmt: skip
+        # absolute: the workers' current folder is not the driver's
+        tree = str(Path(prepared.doc.path).resolve())
+        task_file = str(prepared.sim.world.task.path.resolve())
+        self.target = TrainTarget(tree, task_file, int(prepared.budget or 0))
         self.copies = split_copies(n_envs, workers)
         firsts = np.cumsum([0, *self.copies[:-1]]).tolist()
         # a worker's slot s is the driver's slot s + offset: the same tree in every copy

@@ -39,6 +39,44 @@ root:
       - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 30}
 """
 
+SAC_TREE = """\
+mdrlbt: 1
+name: small-options
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: sac
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {batch_size: 32, buffer_size: 4000, buffer_init_steps: 64}
+    network_settings: {hidden_units: 16, num_layers: 1}
+  planner:
+    algorithm: sac
+    observations: [tasks, targets]
+    hyperparameters: {batch_size: 8, buffer_size: 1000, buffer_init_steps: 8}
+    network_settings: {hidden_units: 16, num_layers: 1}
+root:
+  LearningSequence:
+    brain: planner
+    children:
+      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 20}
+      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 20}
+"""
+
+
+def counted(rounds: list[list]) -> tuple[int, int, dict[str, int]]:
+    """Steps, episodes and transitions per brain of the rounds the driver learned from."""
+    results = [result for round_results in rounds for result in round_results]
+    transitions: dict[str, int] = {}
+    for result in results:
+        for name, packed in result.transitions.items():
+            transitions[name] = transitions.get(name, 0) + len(packed.rows)
+    return (
+        sum(result.steps for result in results),
+        sum(0 if result.episodes is None else len(result.episodes.copies) for result in results),
+        transitions,
+    )
+
 
 @pytest.fixture(autouse=True)
 def one_torch_thread():
@@ -88,9 +126,7 @@ def test_a_ppo_training_on_two_workers_writes_a_run_eval_reads(ray_head, tmp_pat
     assert json.loads(evaluated.stdout)["episodes"] == 8
 
 
-def test_a_killed_worker_is_replaced_and_its_round_played_again(
-    ray_driver, tmp_path: Path
-) -> None:
+def test_a_killed_worker_is_replaced_and_its_round_played_again(ray_driver, tmp_path: Path) -> None:
     tree = tmp_path / "small.yaml"
     tree.write_text(SMALL_TREE)
     rounds: list[list] = []
@@ -112,16 +148,13 @@ def test_a_killed_worker_is_replaced_and_its_round_played_again(
     )  # fmt: skip
     assert killed and collectors[-1].replacements == 1
     assert collectors[-1].pids[1] != killed[0]
-    learned_results = [r for results in rounds for r in results]
-    steps = sum(r.steps for r in learned_results)
-    episodes = sum(0 if r.episodes is None else len(r.episodes.copies) for r in learned_results)
-    transitions = sum(len(p.rows) for r in learned_results for p in r.transitions.values())
+    steps, episodes, transitions = counted(rounds)
     assert result.steps == steps >= 3000
     assert result.episodes == episodes > 0
     payload = read_checkpoint(result.checkpoint)
     state = trainer_state(payload)
     assert (state["steps"], state["episodes"]) == (steps, episodes)
-    assert payload["brains"]["navigator"]["counters"]["steps"] == transitions
+    assert payload["brains"]["navigator"]["counters"]["steps"] == transitions["navigator"]
     checkpoints = sorted((tmp_path / "run" / "checkpoints").glob("step_*.pt"))
     # past 1000, 2000 and 3000 steps (by less than one step of the 4 copies); the last is the
     # run's end
@@ -129,6 +162,53 @@ def test_a_killed_worker_is_replaced_and_its_round_played_again(
     assert checkpoints[-1] == result.checkpoint
     for path in checkpoints:
         read_checkpoint(path)  # every one whole
+
+
+def test_sac_brains_and_an_option_planner_learn_from_a_replay_of_the_workers(
+    ray_driver, tmp_path: Path
+) -> None:
+    tree = tmp_path / "options.yaml"
+    tree.write_text(SAC_TREE)
+    rounds: list[list] = []
+    result = train(
+        tree, 3000, tmp_path / "run", seed=1, n_envs=4,
+        collector=collector_on(ray_driver, 2, on_round=lambda c, r: rounds.append(r)),
+    )  # fmt: skip
+    steps, episodes, transitions = counted(rounds)
+    assert (result.steps, result.episodes) == (steps, episodes)
+    brains = read_checkpoint(result.checkpoint)["brains"]
+    for name in ("navigator", "planner"):
+        assert brains[name]["counters"]["steps"] == transitions[name] > 0
+        assert brains[name]["counters"]["updates"] > 0
+    rows = list(csv.DictReader((tmp_path / "run" / "metrics.csv").open()))
+    assert any(row["reward_planner"] != "nan" for row in rows)
+
+
+def test_a_run_on_ray_resumes_on_ray_and_locally(ray_driver, tmp_path: Path) -> None:
+    tree = tmp_path / "small.yaml"
+    tree.write_text(SMALL_TREE)
+    run = tmp_path / "run"
+    first = train(tree, 1000, run, seed=2, n_envs=4, collector=collector_on(ray_driver, 2))
+    saved = trainer_state(read_checkpoint(first.checkpoint))["workers"]
+    started: list = []
+
+    def first_states(collector) -> None:
+        started.append([dict(state) for state in collector.world_states])
+
+    again = train(
+        None,
+        2000,
+        run,
+        resume=True,
+        collector=collector_on(ray_driver, 2, on_submitted=first_states),
+    )
+    assert started[0] == saved  # the workers go on from the episodes the checkpoint counted
+    assert first.steps < 2000 <= again.steps and again.episodes > first.episodes
+    last = train(None, 3000, run, resume=True)  # this process's loop
+    assert again.steps < 3000 <= last.steps
+    rows = list(csv.DictReader((run / "metrics.csv").open()))
+    steps = [int(float(row["steps"])) for row in rows]
+    assert steps == sorted(steps) and steps[-1] == last.steps
 
 
 @pytest.mark.parametrize(
@@ -139,7 +219,10 @@ def test_a_killed_worker_is_replaced_and_its_round_played_again(
             "mdrlbt train: no Ray cluster answers at 127.0.0.1:1 (connection refused); start one "
             "with 'ray start --head --port 1' or give its address",
         ),
-        (("--workers", "0", "--ray", "local"), "mdrlbt train: --workers 0: give at least 1 rollout worker"),
+        (
+            ("--workers", "0", "--ray", "local"),
+            "mdrlbt train: --workers 0: give at least 1 rollout worker",
+        ),
         (
             ("--workers", "2"),
             "mdrlbt train: --workers shares the copies over Ray workers; give --ray ADDRESS too",
@@ -166,3 +249,16 @@ def test_a_local_training_never_imports_ray(tmp_path: Path) -> None:
     )  # fmt: skip
     assert done.stderr.splitlines()[-1] == "False"
     assert (tmp_path / "run" / "metrics.csv").is_file()
+
+
+def test_more_workers_than_copies_is_one_line(ray_head, tmp_path: Path) -> None:
+    done = _mdrlbt(
+        "train", PPO_TREE, "--steps", "100", "--envs", "2", "--run-dir", str(tmp_path / "r"),
+        "--ray", ray_head.address, "--workers", "3", env=ray_head.env,
+    )  # fmt: skip
+    assert (done.returncode, done.stderr.strip()) == (
+        2,
+        "mdrlbt train: --workers 3 is more than the 2 copies to share (--envs); give at most "
+        "2 workers or more copies",
+    )
+    assert not (tmp_path / "r").exists()
