@@ -151,9 +151,8 @@ class RolloutWorker:
         use_threads(1)
         from mdrlbt.run.prepare import Learning, prepare
 
-        self.run = prepare(
-            target.tree, copies, seed, task_file=target.task_file, brains=Learning(target.budget)
-        )
+        learning = Learning(target.budget, elsewhere=True)
+        self.run = prepare(target.tree, copies, seed, task_file=target.task_file, brains=learning)
         self.staging: dict[str, StagingLearner] = {}
         for name, brain in self.run.brains.items():
             self.staging[name] = StagingLearner(brain.learner)

@@ -65,6 +65,9 @@ class Learning:
     run's ``budget`` (None: the largest ``max_steps`` a brain sets, ``run.budget``)."""
 
     budget: int | None = None
+    elsewhere: bool = False
+    """The brains' transitions are learned from in another process (a rollout worker's, which
+    sends them to the driver's learners): their learners only act, and build no optimizer."""
 
 
 @dataclass(frozen=True)
@@ -278,8 +281,9 @@ def _start(
     def learners(brain: Brain) -> LearnerFactory:
         if isinstance(mode, Acting) and mode.checkpoint is None:
             return mode.without_learners(brain)
-        # a brain that acts from a checkpoint builds no optimizer (nor restores one)
-        acting_only = isinstance(mode, Acting)
+        # a brain that acts from a checkpoint builds no optimizer (nor restores one), nor
+        # one whose transitions are learned from elsewhere
+        acting_only = isinstance(mode, Acting) or (isinstance(mode, Learning) and mode.elsewhere)
         return learner_factory(brain.settings, seed + 1000 * order[brain.name], acting_only)
 
     trees = [make_tree(copy) for copy in range(n_envs)]
