@@ -30,7 +30,8 @@ locally and with ``--workers`` rollout workers on the cluster (``train --ray``),
 alternating rounds, each into a fresh run directory. It prints steps per second of the whole
 call (preparing the run, starting the workers, checkpoints, metrics) and of the training
 loop alone (from the moment the workers are ready), the updates each side made, and the
-bytes one round sends: the weights out to each worker, the transitions back from all.
+bytes a round sends out to each worker (the weights) and an update's transitions back (from
+all workers; with PPO one round fills the buffer for one update).
 
 Run: ``python bench/bench_ray.py [--episodes E] [--workers W] [--rounds R] [--ray ADDRESS]``,
 ``python bench/bench_ray.py --learner [--rounds R]`` or
@@ -153,7 +154,8 @@ def train_figures(args: argparse.Namespace) -> None:
         f"ratio ray / local         : {ratio_whole:10.1%} whole run ({ratio_loop:.1%} in the loop)"
     )
     print(f"weights to each worker    : {weights_bytes:10,} bytes a round")
-    print(f"transitions back (all)    : {int(median(back)):10,} bytes a round (median)")
+    per_update = sum(back) // max(sum(updates["ray"]), 1)
+    print(f"transitions back (all)    : {per_update:10,} bytes an update (over the workers)")
     for side in ("local", "ray"):
         print(f"rounds {side:19}: " + " ".join(f"{r:,.0f}" for r in whole[side]))
 
