@@ -266,7 +266,10 @@ def train_command(
         f"{score}{stopped}; checkpoint {result.checkpoint}"
     )
     if result.interrupted:
-        typer.echo(f"continue it with: mdrlbt train --resume --run-dir {result.run_dir}")
+        on_cluster = "" if ray is None else f" --ray {ray} --workers {cluster.workers}"
+        typer.echo(
+            f"continue it with: mdrlbt train --resume --run-dir {result.run_dir}{on_cluster}"
+        )
         raise typer.Exit(exit_codes.INTERRUPTED)
     typer.echo(f"evaluate it with: mdrlbt eval {result.run_dir}")
 

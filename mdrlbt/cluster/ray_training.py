@@ -45,7 +45,7 @@ import numpy as np
 
 from mdrlbt.cluster.connection import ClusterError
 from mdrlbt.cluster.worker_threads import use_threads
-from mdrlbt.rl.transitions import PackedTransitions, Transitions
+from mdrlbt.rl.transitions import Decision, PackedTransitions, Transitions
 from mdrlbt.run.episodes import EpisodeResults
 from mdrlbt.run.prepare import PreparedRun
 
@@ -92,7 +92,7 @@ class StagingLearner:
 
     def act(
         self, obs: np.ndarray, mask: Any = None, deterministic: bool = False, noise: Any = None
-    ):
+    ) -> Decision:
         return self.acting.act(obs, mask, deterministic, noise=noise)
 
     def record(self, batch: Transitions) -> None:
