@@ -11,10 +11,14 @@
 # - reward: +1 on reaching the object; a small cost per step (-0.001) prefers short routes
 #   and a wall cost (-0.05) weighs a contact (1 point of score) a little above its share of
 #   a task's +1 (33 points), so the policy keeps off the walls;
-# - PPO: the tool's defaults for a navigator, written out: 4096-step buffers (128 steps of
-#   32 copies) with 3 epochs of 256-sample batches, entropy bonus 0.01 (twice ML-Agents'),
-#   measured over three seeds on fire_rescue_1 and 2; learning rate, entropy and clipping
-#   decay linearly to 0 over max_steps, so the policy settles by the end of the budget;
+# - PPO: the tool's navigator defaults (4096-decision buffers of 32 copies, 256-sample
+#   batches, entropy bonus 0.01, twice ML-Agents'), with 8 epochs instead of 3 and each
+#   decision held 3 control steps (`action_repeat`, as the SAC rows). Trained for 300k steps
+#   (the Option_sac row's budget), the defaults reached 41, 79, 46, 42, 26 and 45 on seeds
+#   10-15 (greedy, 500 episodes): most seeds settle into rocking back and forth when the
+#   object is behind. These settings reached 94, 99, 67, 95, 98 and 99;
+# - learning rate, entropy and clipping decay linearly to 0 over max_steps, so the policy
+#   settles by the end of the budget;
 # - max_steps is also the run's default budget (`mdrlbt train` trains until it).
 mdrlbt: 1
 name: exp1-bt-ppo
@@ -30,9 +34,10 @@ brains:
       buffer_size: 4096
       learning_rate: 3.0e-4
       beta: 1.0e-2
-      num_epoch: 3
+      num_epoch: 8
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     time_horizon: 64              # cut and bootstrap every 64 decisions (ML-Agents' default)
+    action_repeat: 3              # each decision held 3 control steps (0.3 s), as the SAC rows
     reward_signals: {extrinsic: {gamma: 0.99}}
     max_steps: 1000000
 root:

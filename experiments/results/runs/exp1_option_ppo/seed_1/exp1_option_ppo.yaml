@@ -16,9 +16,10 @@ brains:
       buffer_size: 4096
       beta: 1.0e-2
       learning_rate: 3.0e-4
-      num_epoch: 3
+      num_epoch: 8
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     time_horizon: 64              # cut and bootstrap every 64 decisions (ML-Agents' default)
+    action_repeat: 3              # each decision held 3 control steps (0.3 s), as the SAC rows
   planner:                        # the core option: one decision per child, few per episode
     algorithm: ppo
     observations: [tasks, targets, self]

@@ -13,6 +13,7 @@ brains:
     actions: move4
     rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
+    action_repeat: 3              # each decision held 3 control steps (0.3 s), as BT_ppo trained
     init_from: /work/main/experiments/results/runs/exp1_bt_ppo/seed_0
     frozen: true                  # pre-trained: acts, never updates
   planner:                        # the core option: sees the task state and every object
