@@ -96,10 +96,15 @@ def acting_alone(run: Path, batch: int, calls: int = 2000) -> list[str]:
         torch_us, onnx_us = (statistics.median(times[k]) for k in ("torch", "onnx"))
         kind = f"{brain.settings.algorithm} {'discrete' if policy.discrete else 'continuous'}"
         lines.append(
-            f"{run.name} | {name} ({kind}) | {batch} | {torch_us:.0f} | {onnx_us:.0f} | "
+            f"{label(run)} | {name} ({kind}) | {batch} | {torch_us:.0f} | {onnx_us:.0f} | "
             f"{torch_us / onnx_us:.2f}x"
         )
     return lines
+
+
+def label(run: Path) -> str:
+    """``exp1_bt_ppo/seed_0`` for a seed folder of an experiment, the run's name otherwise."""
+    return f"{run.parent.name}/{run.name}" if run.name.startswith("seed_") else run.name
 
 
 def _speeds(medians: dict[str, float]) -> str:
@@ -134,7 +139,7 @@ def compare(run: Path, folder: Path, args: argparse.Namespace) -> str:
     loop_m = {way: statistics.median(values) for way, values in loop_s.items()}
     command_m = {way: statistics.median(values) for way, values in command_s.items()}
     return (
-        f"{run.name} | {same[0]}/{args.episodes} and {same[1]}/{args.episodes}"
+        f"{label(run)} | {same[0]}/{args.episodes} and {same[1]}/{args.episodes}"
         f"{'' if same_command else ' (commands differ!)'} | "
         f"{np.mean(torch_log.scores):.2f}/{np.mean(torch_log.times):.2f} s | "
         + " / ".join(f"{loop_m[way]:.1f}" for way in WAYS)
@@ -162,8 +167,9 @@ def main() -> None:
             train(TREES / f"{tree}.yaml", args.steps, folder / tree, seed=0)
             runs.append(folder / tree)
     exported = {}
-    for run in runs:
-        exported[run] = folder / "exported" / run.name
+    for index, run in enumerate(runs):
+        # numbered: runs of different trees share names (``.../seed_0``)
+        exported[run] = folder / "exported" / f"{index}_{run.name}"
         export_run(run, exported[run])
     print(f"{args.episodes} greedy episodes, {args.envs} copies, seed {args.seed}, "
           f"{args.rounds} rounds; load {os.getloadavg()[0]:.1f}")  # fmt: skip

@@ -8,7 +8,8 @@ Every side trains 32 copies with the same PPO sizes: 8192-step rollouts (256 per
 3 epochs of 512-sample minibatches, a 128x128 ReLU MLP, observation normalization, one
 OpenBLAS thread. Sides:
 
-- mdrlbt: the behavior tree (three ``Learn`` nodes sharing a brain; rays, target, self), as
+- mdrlbt: the behavior tree (three ``Learn`` nodes sharing a brain; rays, target, self) at
+  those sizes (``bench_tree``: the tree's own settings hold each decision 3 steps), as
   ``mdrlbt train`` runs it (its learners pin torch to one thread, so that a seed gives the
   same run anywhere);
 - mdrlbt with discrete SAC: trees/exp1_bt_sac.yaml, the same tree with a SAC brain at the
@@ -73,8 +74,29 @@ def _mdrlbt_round(tree: Path, steps: int, seed: int) -> float:
     return result.steps / seconds
 
 
+def bench_tree(folder: Path) -> Path:
+    """trees/exp1_bt_ppo.yaml at the SB3 side's PPO sizes (8192-decision rollouts, 3 epochs
+    of 512-sample minibatches, a decision every control step), so that both sides do the
+    same work per env-step; the tree's own settings (8 epochs, 4096-decision buffers,
+    decisions held 3 steps) would make 3x fewer decisions and flatter ours."""
+    from ruamel.yaml import YAML
+
+    yaml = YAML()
+    doc = yaml.load(TREE.read_text())
+    brain = doc["brains"]["navigator"]
+    brain["hyperparameters"].update(
+        batch_size=BATCH, buffer_size=N_ENVS * ROLLOUT_PER_COPY, num_epoch=EPOCHS
+    )
+    brain.pop("action_repeat", None)
+    path = folder / TREE.name
+    with path.open("w") as out:
+        yaml.dump(doc, out)
+    return path
+
+
 def mdrlbt_round(steps: int, seed: int) -> float:
-    return _mdrlbt_round(TREE, steps, seed)
+    with tempfile.TemporaryDirectory() as folder:
+        return _mdrlbt_round(bench_tree(Path(folder)), steps, seed)
 
 
 def mdrlbt_sac_round(steps: int, seed: int) -> float:
