@@ -255,59 +255,90 @@ def train(
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
         checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
+    plan = _Plan(run_dir, steps, checkpoint_every, log_every, seed, n_envs, tree_path,
+                 resume_from, replace_old, sources)  # fmt: skip
     playing = collector(prepared)
     try:
-        return _run(prepared, playing, run_dir, steps, checkpoint_every, log_every, resume_from,
-                    replace_old, tree_path, sources, seed, n_envs, say, progress)  # fmt: skip
+        return _run(prepared, playing, plan, say, progress)
     finally:
         playing.close()
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What ``train`` settled before the run starts: where, how long, how often, from what."""
+
+    run_dir: Path
+    steps: int
+    checkpoint_every: int
+    log_every: int
+    seed: int
+    n_envs: int
+    tree_path: Path
+    resume_from: Path | None
+    """The checkpoint a resumed run continues from; ``None`` for a new run."""
+    replace_old: bool
+    """``--force`` on an earlier run: clear it once the brains' sources are read."""
+    sources: list
+    """``--init-from`` sources, read before the run directory is cleared."""
+
+
+def _start(
+    prepared: PreparedRun, collector: Collector, plan: _Plan, say: Callable[[str], None]
+) -> int:
+    """Resume the run from its checkpoint, or set up its directory; the episodes so far."""
+    run_dir = plan.run_dir
+    if plan.resume_from is None:
+        for line in initialise(prepared.brains, plan.tree_path, plan.sources):
+            say(line)
+        if plan.replace_old:
+            clear_run_dir(run_dir)
+        make_run_dir(run_dir)
+        config = _config(prepared, plan.seed, plan.n_envs, plan.checkpoint_every, plan.log_every)
+        write_config(run_dir, plan.tree_path, {**config, **collector.config, "steps": plan.steps})
+        return 0
+    episodes = _resume(prepared, collector, plan.resume_from)
+    if collector.total_steps >= plan.steps:
+        raise RunDirError(
+            f"{run_dir} has already trained {collector.total_steps} steps; pass --steps "
+            f"above {collector.total_steps} to train it further"
+        )
+    for moved in supersede_later_checkpoints(run_dir, collector.total_steps):
+        say(f"resume: later checkpoint moved to {moved}")
+    truncate_metrics(run_dir, collector.total_steps)
+    return episodes
 
 
 def _run(
     prepared: PreparedRun,
     collector: Collector,
-    run_dir: Path,
-    steps: int,
-    checkpoint_every: int,
-    log_every: int,
-    resume_from: Path | None,
-    replace_old: bool,
-    tree_path: Path,
-    sources: list,
-    seed: int,
-    n_envs: int,
+    plan: _Plan,
     say: Callable[[str], None],
     progress: Callable[[Progress], None] | None,
 ) -> RunResult:
-    """The run itself: start or resume it, collect and learn until ``steps``, logging and
-    writing checkpoints on the way."""
-    episodes = 0
-    if resume_from is not None:
-        episodes = _resume(prepared, collector, resume_from)
-        if collector.total_steps >= steps:
-            raise RunDirError(
-                f"{run_dir} has already trained {collector.total_steps} steps; pass --steps "
-                f"above {collector.total_steps} to train it further"
-            )
-        for moved in supersede_later_checkpoints(run_dir, collector.total_steps):
-            say(f"resume: later checkpoint moved to {moved}")
-        truncate_metrics(run_dir, collector.total_steps)
-    else:
-        for line in initialise(prepared.brains, tree_path, sources):  # reads before clearing
-            say(line)
-        if replace_old:
-            clear_run_dir(run_dir)
-        make_run_dir(run_dir)
-        config = _config(prepared, seed, n_envs, checkpoint_every, log_every)
-        write_config(run_dir, tree_path, {**config, **collector.config, "steps": steps})
+    """The run itself: start or resume it, collect and learn until ``plan.steps``, logging
+    and writing checkpoints on the way."""
+    episodes = _start(prepared, collector, plan, say)
+    run_dir, steps = plan.run_dir, plan.steps
     metrics = MetricsLog(
-        run_dir, list(prepared.brains.values()), resume_from is not None, collector.total_steps
-    )
+        run_dir, list(prepared.brains.values()), plan.resume_from is not None,
+        collector.total_steps,
+    )  # fmt: skip
     tally = EpisodeTally(total=episodes)
     columns = [_columns(brain) for brain in metrics.brains]
     watch = HintWatch(columns, steps, collector.total_steps, metrics.history)
-    next_log = (collector.total_steps // log_every + 1) * log_every
-    next_checkpoint = (collector.total_steps // checkpoint_every + 1) * checkpoint_every
+
+    def log() -> dict[str, float]:
+        row = metrics.write(collector.total_steps, tally)
+        hints = watch.observe(row)
+        metrics.write_hints(collector.total_steps, hints)
+        if progress is not None:
+            progress(_progress(row, steps, metrics.brains, hints))
+        return row
+
+    next_log = (collector.total_steps // plan.log_every + 1) * plan.log_every
+    every = plan.checkpoint_every
+    next_checkpoint = (collector.total_steps // every + 1) * every
     row: dict[str, float] = {}
     last: Path | None = None
     started = collector.total_steps
@@ -316,22 +347,14 @@ def _run(
             for results in collector.collect(min(next_log, next_checkpoint, steps)):
                 tally.add(results)
             if collector.total_steps >= next_log:
-                next_log += log_every
-                row = metrics.write(collector.total_steps, tally)
-                hints = watch.observe(row)
-                metrics.write_hints(collector.total_steps, hints)
-                if progress is not None:
-                    progress(_progress(row, steps, metrics.brains, hints))
+                next_log += plan.log_every
+                row = log()
             if collector.total_steps >= next_checkpoint:
-                next_checkpoint += checkpoint_every
+                next_checkpoint += every
                 last = _checkpoint(prepared, collector, run_dir, tally.total)
     logged = row["steps"] if row else started
     if collector.total_steps > logged:
-        row = metrics.write(collector.total_steps, tally)
-        hints = watch.observe(row)
-        metrics.write_hints(collector.total_steps, hints)
-        if progress is not None:
-            progress(_progress(row, steps, metrics.brains, hints))
+        row = log()
     if last is None or last != checkpoint_path(run_dir, collector.total_steps):
         last = _checkpoint(prepared, collector, run_dir, tally.total)
     metrics.close()
