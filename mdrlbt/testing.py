@@ -1,6 +1,7 @@
-"""Tools the tests and the benchmarks share: build tree documents in code, and a scripted
-leaf that returns a given sequence of statuses and records every tick and halt. It sits
-above the compiler (it compiles the trees it builds).
+"""Tools the tests and the benchmarks share: build tree documents in code, a scripted
+leaf that returns a given sequence of statuses and records every tick and halt, and the
+YAML text of a small learning tree that trains in a few hundred steps. It sits above the
+compiler (it compiles the trees it builds).
 
     doc = document(node("Sequence", node("Scripted", name="a", statuses="R,S"), ...))
     tree = compile_tree(doc, scripted_registry()).instantiate(context=Recorder())
@@ -121,6 +122,51 @@ def document(
                     line += 1
         doc.brains[name] = brain
     return doc
+
+
+def small_tree(
+    name: str = "tiny",
+    *,
+    hyperparameters: str = "{batch_size: 32, buffer_size: 96, num_epoch: 1}",
+    normalize: bool = False,
+    extra_settings: tuple[str, ...] = (),
+    max_steps: int | None = 30,
+) -> str:
+    """The YAML text of a small learning tree on fire_rescue_1: one PPO ``navigator``
+    (observations ``[target, self]``, move4, 16 hidden units in one layer) under a Sequence
+    of two Learn nodes reaching the victim, then the fire.
+
+    ``hyperparameters`` is the brain's flow mapping as written; ``normalize`` adds
+    ``normalize: true`` to its network settings; ``extra_settings`` are further lines of the
+    brain (``"frozen: true"``), after its network settings; ``max_steps`` is each Learn
+    node's ``max_steps`` (``None``: none, the brain follows the step budget). Tests edit the
+    text with ``str.replace`` and expect diagnostics at its lines and columns, so its layout
+    stays as it is.
+
+        path.write_text(small_tree("small", max_steps=40, extra_settings=("frozen: true",)))
+    """
+    network = "hidden_units: 16, num_layers: 1" + (", normalize: true" if normalize else "")
+    extra = "".join(f"    {line}\n" for line in extra_settings)
+    limit = "" if max_steps is None else f", max_steps: {max_steps}"
+    learns = "".join(
+        f"      - Learn: {{brain: navigator, goal: reach, target: {target}{limit}}}\n"
+        for target in ("victim", "fire")
+    )
+    return f"""\
+mdrlbt: 1
+name: {name}
+scenario: fire_rescue_1
+brains:
+  navigator:
+    algorithm: ppo
+    observations: [target, self]
+    actions: move4
+    hyperparameters: {hyperparameters}
+    network_settings: {{{network}}}
+{extra}root:
+  Sequence:
+    children:
+{learns}"""
 
 
 def run_ticks(

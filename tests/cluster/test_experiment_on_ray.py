@@ -15,25 +15,10 @@ from mdrlbt.cluster.experiment_tasks import run_experiment_on_ray
 from mdrlbt.experiment import load_table
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import run_experiment
+from mdrlbt.testing import small_tree
 
-TINY_TREE = """\
-mdrlbt: 1
-name: tiny
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1}
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 30}
-      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 30}
-"""
-FROZEN_TREE = TINY_TREE.replace("num_layers: 1}\n", "num_layers: 1}\n    frozen: true\n")
+TINY_TREE = small_tree(max_steps=30)
+FROZEN_TREE = small_tree(max_steps=30, extra_settings=("frozen: true",))
 TABLE = """\
 mdrlbt_experiment: 1
 name: Tiny table

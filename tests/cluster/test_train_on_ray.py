@@ -17,27 +17,14 @@ import torch
 
 from mdrlbt.cluster.ray_training import collector_on, split_copies, worker_seed
 from mdrlbt.learning.checkpoints import read_checkpoint, trainer_state
+from mdrlbt.testing import small_tree
 from mdrlbt.training import train
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 PPO_TREE = str(TREES / "exp1_bt_ppo.yaml")
-SMALL_TREE = """\
-mdrlbt: 1
-name: small
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 64, buffer_size: 256, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1}
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 30}
-      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 30}
-"""
+SMALL_TREE = small_tree(
+    "small", hyperparameters="{batch_size: 64, buffer_size: 256, num_epoch: 1}", max_steps=30
+)
 
 SAC_TREE = """\
 mdrlbt: 1

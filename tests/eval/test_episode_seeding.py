@@ -9,6 +9,7 @@ import pytest
 
 from mdrlbt.evaluation import evaluate
 from mdrlbt.sim.world import World
+from mdrlbt.testing import small_tree
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 
@@ -63,23 +64,7 @@ def test_the_episode_count_is_the_random_state() -> None:
     np.testing.assert_array_equal(other.state.object_xy, placed)
 
 
-TINY_TREE = """\
-mdrlbt: 1
-name: tiny
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1}
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 150}
-      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 150}
-"""
+TINY_TREE = small_tree(max_steps=150)
 
 
 @pytest.fixture(scope="module")

@@ -20,25 +20,10 @@ from mdrlbt.evaluation import evaluate
 from mdrlbt.experiment import load_table
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import run_experiment
+from mdrlbt.testing import small_tree
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
-TINY_TREE = """\
-mdrlbt: 1
-name: tiny
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1}
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim, max_steps: 30}
-      - Learn: {brain: navigator, goal: reach, target: fire, max_steps: 30}
-"""
+TINY_TREE = small_tree(max_steps=30)
 TABLE = """\
 mdrlbt_experiment: 1
 name: Tiny table

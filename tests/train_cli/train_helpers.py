@@ -14,25 +14,14 @@ from mdrlbt.cli.eval_render import register as register_eval
 from mdrlbt.cli.plot import register as register_plot
 from mdrlbt.cli.train import register as register_train
 from mdrlbt.learning.checkpoints import read_checkpoint
+from mdrlbt.testing import small_tree
 
-TREE = """\
-mdrlbt: 1
-name: tiny
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 128, num_epoch: 1}
-    network_settings: {hidden_units: 16, num_layers: 1, normalize: true}
-    # no max_steps: the brain follows --steps
-root:
-  Sequence:
-    children:
-      - Learn: {brain: navigator, goal: reach, target: victim}
-      - Learn: {brain: navigator, goal: reach, target: fire}
-"""
+TREE = small_tree(
+    hyperparameters="{batch_size: 32, buffer_size: 128, num_epoch: 1}",
+    normalize=True,
+    extra_settings=("# no max_steps: the brain follows --steps",),
+    max_steps=None,
+)
 SUMMARY = re.compile(
     r"(?P<run>\S+): (?P<steps>\d+) steps, (?P<episodes>\d+) episodes, last score "
     r"(?P<score>-?\d+\.\d|—); checkpoint (?P<checkpoint>\S+)"
