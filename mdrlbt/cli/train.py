@@ -186,13 +186,7 @@ def train_command(
 
     Exit codes: 0 trained, 1 internal error or diverged, 2 bad input, 130 interrupted
     (Ctrl-C: the checkpoint is written first)."""
-    from mdrlbt.cluster import ClusterError  # imports no ray
-    from mdrlbt.dsl.diagnostics import DiagnosticError
-    from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
-    from mdrlbt.training import DEFAULT_TREE, RunDirError, train
-    from mdrlbt.training.run_dir import read_config
-    from mdrlbt.training.trainer import DEFAULT_N_ENVS
-
+    # options that contradict each other are refused before torch loads (seconds)
     if resume and force:
         _fail("--resume and --force contradict each other (give one)")
     if resume and init_from:
@@ -206,6 +200,13 @@ def train_command(
         _fail("--workers shares the copies over Ray workers; give --ray ADDRESS too")
     if workers is not None and workers < 1:
         _fail(f"--workers {workers}: give at least 1 rollout worker")
+    from mdrlbt.cluster import ClusterError  # imports no ray
+    from mdrlbt.dsl.diagnostics import DiagnosticError
+    from mdrlbt.rl.errors import CheckpointError, TrainingDiverged
+    from mdrlbt.training import DEFAULT_TREE, RunDirError, train
+    from mdrlbt.training.run_dir import read_config
+    from mdrlbt.training.trainer import DEFAULT_N_ENVS
+
     if run_dir is None:
         run_dir = DEFAULT_RUN_DIR if tree is None else RUNS_DIR / tree.stem
     if resume and (envs is not None or seed is not None):

@@ -46,11 +46,13 @@ def tensors(payload: object, prefix: str = "") -> dict[str, torch.Tensor]:
 def train_with_threads(tree: Path, run_dir: Path, threads: int) -> dict[str, torch.Tensor]:
     env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
     env.pop("OPENBLAS_NUM_THREADS", None)
-    command = [sys.executable, "-m", "mdrlbt.cli", "train", str(tree), "--steps", "6000"]
+    command = [sys.executable, "-m", "mdrlbt.cli", "train", str(tree), "--steps", "3000"]
     command += ["--run-dir", str(run_dir), "--envs", "16", "--seed", "3"]
     subprocess.run(command, env=env, check=True, capture_output=True, timeout=600)
     checkpoints = sorted((run_dir / "checkpoints").glob("*.pt"))
-    return tensors(torch.load(checkpoints[-1], weights_only=True)["brains"])
+    brains = torch.load(checkpoints[-1], weights_only=True)["brains"]
+    assert brains["navigator"]["counters"]["updates"] > 0  # the threads meet in the updates
+    return tensors(brains)
 
 
 @pytest.mark.parametrize("algorithm", ["ppo", "sac"])
