@@ -14,7 +14,7 @@ import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -136,3 +136,17 @@ def ray_driver(ray_head: RayHead, monkeypatch: pytest.MonkeyPatch) -> Iterator[o
     ray = connect(ray_head.address)
     yield ray
     disconnect()
+
+
+@pytest.fixture
+def run_cli() -> Callable[..., subprocess.CompletedProcess[str]]:
+    """``python -m mdrlbt.cli ARGS`` in a fresh interpreter, as a user runs it (a driver
+    that joins the head needs the head's ``env``), its output captured as text."""
+
+    def run(
+        *args: str, env: dict[str, str] | None = None, timeout: float = 900
+    ) -> subprocess.CompletedProcess[str]:
+        command = [sys.executable, "-m", "mdrlbt.cli", *args]
+        return subprocess.run(command, capture_output=True, text=True, timeout=timeout, env=env)
+
+    return run

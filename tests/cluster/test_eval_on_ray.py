@@ -63,20 +63,10 @@ def test_a_killed_worker_is_replaced_and_its_shard_played_again(ray_driver, loca
     assert_same_episodes(log, local_log)
 
 
-def _mdrlbt(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "mdrlbt.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env=env,
-    )
-
-
-def test_the_command_prints_and_plots_as_the_local_one(ray_head, tmp_path: Path) -> None:
+def test_the_command_prints_and_plots_as_the_local_one(run_cli, ray_head, tmp_path: Path) -> None:
     common = ("eval", EXP1, "--episodes", "64", "--seed", "3", "--json")
-    local = _mdrlbt(*common, "--plot", str(tmp_path / "local.png"))
-    on_ray = _mdrlbt(
+    local = run_cli(*common, "--plot", str(tmp_path / "local.png"))
+    on_ray = run_cli(
         *common, "--plot", str(tmp_path / "ray.png"), "--ray", ray_head.address,
         "--workers", "2", env=ray_head.env,
     )  # fmt: skip
@@ -86,10 +76,10 @@ def test_the_command_prints_and_plots_as_the_local_one(ray_head, tmp_path: Path)
     assert (tmp_path / "ray.png").read_bytes() == (tmp_path / "local.png").read_bytes()
 
 
-def test_auto_finds_the_cluster_ray_address_names(ray_head) -> None:
+def test_auto_finds_the_cluster_ray_address_names(run_cli, ray_head) -> None:
     common = ("eval", EXP1, "--episodes", "16", "--json")
-    local = _mdrlbt(*common)
-    on_ray = _mdrlbt(
+    local = run_cli(*common)
+    on_ray = run_cli(
         *common, "--ray", "auto", env={**ray_head.env, "RAY_ADDRESS": ray_head.address}
     )
     assert on_ray.returncode == 0, on_ray.stderr
@@ -111,8 +101,8 @@ def test_auto_finds_the_cluster_ray_address_names(ray_head) -> None:
         ),
     ],
 )
-def test_no_cluster_is_one_line(address: str, message: str) -> None:
-    done = _mdrlbt("eval", EXP1, "--episodes", "4", "--ray", address)
+def test_no_cluster_is_one_line(run_cli, address: str, message: str) -> None:
+    done = run_cli("eval", EXP1, "--episodes", "4", "--ray", address)
     assert (done.returncode, done.stderr.strip()) == (2, message)
 
 

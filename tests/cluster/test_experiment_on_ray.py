@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
 
 from mdrlbt.cluster.experiment_tasks import run_experiment_on_ray
 from mdrlbt.experiment import load_table
@@ -34,12 +33,7 @@ UNITS = [("tiny_ppo", 3), ("tiny_ppo", 5), ("copied", 3), ("copied", 5)]
 WALL_CLOCK = ("train_seconds", "eval_seconds")
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def write_table(folder: Path) -> Path:

@@ -13,7 +13,6 @@ import sys
 from pathlib import Path
 
 import pytest
-import torch
 
 from mdrlbt.cluster.ray_training import collector_on, split_copies, worker_seed
 from mdrlbt.learning.checkpoints import read_checkpoint, trainer_state
@@ -65,22 +64,7 @@ def counted(rounds: list[list]) -> tuple[int, int, dict[str, int]]:
     )
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
-
-
-def _mdrlbt(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "mdrlbt.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        env=env,
-    )
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def test_copies_and_seeds_of_the_workers() -> None:
@@ -90,9 +74,11 @@ def test_copies_and_seeds_of_the_workers() -> None:
     assert worker_seed(5, 1) == worker_seed(5, 1)
 
 
-def test_a_ppo_training_on_two_workers_writes_a_run_eval_reads(ray_head, tmp_path: Path) -> None:
+def test_a_ppo_training_on_two_workers_writes_a_run_eval_reads(
+    run_cli, ray_head, tmp_path: Path
+) -> None:
     run = tmp_path / "run"
-    done = _mdrlbt(
+    done = run_cli(
         "train", PPO_TREE, "--steps", "20000", "--run-dir", str(run), "--ray", ray_head.address,
         "--workers", "2", env=ray_head.env,
     )  # fmt: skip
@@ -108,7 +94,7 @@ def test_a_ppo_training_on_two_workers_writes_a_run_eval_reads(ray_head, tmp_pat
     assert state["steps"] == int(float(rows[-1]["steps"]))
     assert len(state["workers"]) == 2
     assert state["workers"][0]["seed"] != state["workers"][1]["seed"]
-    evaluated = _mdrlbt("eval", str(run), "--episodes", "8", "--json")
+    evaluated = run_cli("eval", str(run), "--episodes", "8", "--json")
     assert evaluated.returncode == 0, evaluated.stderr
     assert json.loads(evaluated.stdout)["episodes"] == 8
 
@@ -216,8 +202,10 @@ def test_a_run_on_ray_resumes_on_ray_and_locally(ray_driver, tmp_path: Path) -> 
         ),
     ],
 )
-def test_bad_cluster_options_are_one_line(options: tuple[str, ...], message: str, tmp_path) -> None:
-    done = _mdrlbt("train", PPO_TREE, "--steps", "100", "--run-dir", str(tmp_path / "r"), *options)
+def test_bad_cluster_options_are_one_line(
+    run_cli, options: tuple[str, ...], message: str, tmp_path
+) -> None:
+    done = run_cli("train", PPO_TREE, "--steps", "100", "--run-dir", str(tmp_path / "r"), *options)
     assert (done.returncode, done.stderr.strip()) == (2, message)
     assert not (tmp_path / "r").exists()
 
@@ -238,8 +226,8 @@ def test_a_local_training_never_imports_ray(tmp_path: Path) -> None:
     assert (tmp_path / "run" / "metrics.csv").is_file()
 
 
-def test_more_workers_than_copies_is_one_line(ray_head, tmp_path: Path) -> None:
-    done = _mdrlbt(
+def test_more_workers_than_copies_is_one_line(run_cli, ray_head, tmp_path: Path) -> None:
+    done = run_cli(
         "train", PPO_TREE, "--steps", "100", "--envs", "2", "--run-dir", str(tmp_path / "r"),
         "--ray", ray_head.address, "--workers", "3", env=ray_head.env,
     )  # fmt: skip

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
 
 from mdrlbt.experiment import load_table
 from mdrlbt.experiment.plan import RunOptions
@@ -33,12 +32,7 @@ rows:
 CLI = "import sys; from mdrlbt.cli import main; main(sys.argv[1:])"
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def write_table(folder: Path, seeds: str) -> Path:

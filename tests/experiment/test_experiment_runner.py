@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import torch
 
 from mdrlbt.cli import main
 from mdrlbt.dsl.diagnostics import DiagnosticError
@@ -42,12 +41,7 @@ DONE = [("plain_bt", 3, "done"), ("tiny_ppo", 3, "done"), ("tiny_ppo", 5, "done"
 KEPT = [(row, seed, "kept") for row, seed, _ in DONE]
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def write_table(folder: Path, steps: int | str = 1000, extra: str = "") -> Path:

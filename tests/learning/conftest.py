@@ -1,17 +1,11 @@
 import sys
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import torch
 
 sys.path.insert(0, str(Path(__file__).parent))
 
 
 @pytest.fixture(autouse=True)
-def one_torch_thread() -> Iterator[None]:
-    """Batches here are tiny: one thread is as fast and keeps the shared machine quiet."""
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+def _torch_on_one_thread(one_torch_thread: None) -> None:
+    """Every test of this folder runs on one torch thread (tests/conftest.py)."""

@@ -7,7 +7,6 @@ import math
 from pathlib import Path
 
 import pytest
-import torch
 
 from mdrlbt.training import Progress, train
 from mdrlbt.training.metrics import METRICS_FILE
@@ -70,12 +69,7 @@ PLANNER = [
 ]
 
 
-@pytest.fixture(autouse=True)
-def one_torch_thread():  # noqa: ANN201
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def read_rows(run: Path) -> tuple[list[str], list[dict[str, float]]]:

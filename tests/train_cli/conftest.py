@@ -1,10 +1,8 @@
 import shutil
 import sys
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import torch
 import typer
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -15,11 +13,8 @@ from mdrlbt.training import train  # noqa: E402
 
 
 @pytest.fixture(autouse=True)
-def one_torch_thread() -> Iterator[None]:
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+def _torch_on_one_thread(one_torch_thread: None) -> None:
+    """Every test of this folder runs on one torch thread (tests/conftest.py)."""
 
 
 @pytest.fixture(scope="module")
