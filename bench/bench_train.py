@@ -12,6 +12,8 @@ OpenBLAS thread. Sides:
   those sizes (``bench_tree``: the tree's own settings hold each decision 3 steps), as
   ``mdrlbt train`` runs it (its learners pin torch to one thread, so that a seed gives the
   same run anywhere);
+- mdrlbt with updates overlapped: the same tree with ``overlap_updates: true``, each PPO
+  update in a thread while the next rollout is collected (one update of policy lag);
 - mdrlbt with discrete SAC: trees/exp1_bt_sac.yaml, the same tree with a SAC brain at the
   settings that learn the task (no SB3 peer: SB3's SAC is continuous only);
 - SB3 on the gym env: ``make_vec_env("mdrlbt/FireRescue1-v0", n_envs=32)``, what an
@@ -74,11 +76,12 @@ def _mdrlbt_round(tree: Path, steps: int, seed: int) -> float:
     return result.steps / seconds
 
 
-def bench_tree(folder: Path) -> Path:
+def bench_tree(folder: Path, overlap_updates: bool = False) -> Path:
     """trees/exp1_bt_ppo.yaml at the SB3 side's PPO sizes (8192-decision rollouts, 3 epochs
     of 512-sample minibatches, a decision every control step), so that both sides do the
     same work per env-step; the tree's own settings (8 epochs, 4096-decision buffers,
-    decisions held 3 steps) would make 3x fewer decisions and flatter ours."""
+    decisions held 3 steps) would make 3x fewer decisions and flatter ours. With
+    ``overlap_updates`` each update runs while the next rollout is collected."""
     from ruamel.yaml import YAML
 
     yaml = YAML()
@@ -88,6 +91,8 @@ def bench_tree(folder: Path) -> Path:
         batch_size=BATCH, buffer_size=N_ENVS * ROLLOUT_PER_COPY, num_epoch=EPOCHS
     )
     brain.pop("action_repeat", None)
+    if overlap_updates:
+        brain["overlap_updates"] = True
     path = folder / TREE.name
     with path.open("w") as out:
         yaml.dump(doc, out)
@@ -97,6 +102,11 @@ def bench_tree(folder: Path) -> Path:
 def mdrlbt_round(steps: int, seed: int) -> float:
     with tempfile.TemporaryDirectory() as folder:
         return _mdrlbt_round(bench_tree(Path(folder)), steps, seed)
+
+
+def mdrlbt_overlapped_round(steps: int, seed: int) -> float:
+    with tempfile.TemporaryDirectory() as folder:
+        return _mdrlbt_round(bench_tree(Path(folder), overlap_updates=True), steps, seed)
 
 
 def mdrlbt_sac_round(steps: int, seed: int) -> float:
@@ -186,6 +196,12 @@ class Side:
 def sides() -> list[Side]:
     return [
         Side("mdrlbt train (BT_ppo tree), 1 torch thread", "mdrlbt", mdrlbt_round, 1),
+        Side(
+            "mdrlbt train (BT_ppo tree), updates overlapped",
+            "mdrlbt_overlapped",
+            mdrlbt_overlapped_round,
+            1,
+        ),
         Side("mdrlbt train (BT_sac tree), 1 torch thread", "mdrlbt_sac", mdrlbt_sac_round, 1),
         *(
             Side(

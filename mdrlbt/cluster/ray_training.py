@@ -315,6 +315,9 @@ class RolloutCollector:
     def _weights(self) -> dict[str, dict[str, Any]]:
         from mdrlbt.rl.learner_state import acting_state
 
+        # acting_state reads the parameters an update in flight (overlap_updates) writes
+        for brain in self.brains.values():
+            brain.finish_update()
         return {name: acting_state(brain.learner) for name, brain in self.brains.items()}
 
     def _round(self, call: Callable[[Any], Any]) -> list[RoundResult]:

@@ -350,8 +350,23 @@ class Brain:
         worker's transitions reach the driver's learner here too)."""
         assert self.learner is not None
         self.learner.record(batch)
-        if self.learner.ready():
+        if not self.learner.ready():
+            return
+        if self.settings.overlap_updates:
+            # one update at a time, each from the weights the last one left
+            self.finish_update()
+            self.learner.start_update()  # type: ignore[attr-defined]
+        else:
             self.updates.append(self.learner.update())
+
+    def finish_update(self) -> None:
+        """Wait for the learner's update in flight (``overlap_updates``), if any, and keep its
+        statistics: the next update, a checkpoint and the end of a run wait so."""
+        if not self.settings.overlap_updates or self.learner is None:
+            return
+        statistics = self.learner.finish_update()  # type: ignore[attr-defined]
+        if statistics is not None:
+            self.updates.append(statistics)
 
     def take_mean_return(self) -> float | None:
         """Mean return of the node options that ended since the last call."""

@@ -134,6 +134,14 @@ class BrainSettings(Strict):
     only where the rollout buffer ends, as before the setting acted; every cut also happens
     there. Refused with SAC (``inactive_settings``): its one-step targets follow no
     trajectory (ML-Agents' SAC uses it only to batch experiences into the replay buffer)."""
+    overlap_updates: bool = False
+    """Not an ML-Agents key, for PPO: each update runs in a thread of its own while the next
+    rollout is collected with the weights and normalizer from before it (one update of policy
+    lag, as asynchronous PPO accepts), so the simulation does not wait for it. Runs are then
+    not bit-identical to those without it (seeded runs still repeat). ``train --ray`` waits
+    for the update before it sends the weights to its workers, so there it only moves the
+    update. Refused with SAC (``inactive_settings``): its updates interleave with the steps
+    it records."""
     action_repeat: Annotated[int, Field(gt=0)] = 1
     """Not an ML-Agents key (its ``DecisionRequester.DecisionPeriod`` plays this part in a
     Unity scene): control steps each decision of an action brain is held for. One
@@ -165,6 +173,15 @@ def inactive_settings(settings: BrainSettings) -> list[tuple[str, str, str]]:
                 "time_horizon has no effect with algorithm 'sac': its one-step targets follow "
                 "no trajectory",
                 "remove it: it only cuts PPO's advantage estimates",
+            )
+        )
+    if settings.algorithm == "sac" and settings.overlap_updates:
+        found.append(
+            (
+                "overlap_updates",
+                "overlap_updates has no effect with algorithm 'sac': its updates interleave "
+                "with the steps it records, with no rollout to overlap",
+                "remove it: it only overlaps PPO's updates with collecting",
             )
         )
     rate = settings.hyperparameters.get("reward_signal_steps_per_update")

@@ -191,6 +191,11 @@ class NumpyMLP:
         self.relu = activation == "relu"
         self.out_size = out_size
 
+    def copy(self) -> NumpyMLP:
+        """The same policy on copies of the weights, which later optimizer steps leave alone."""
+        layers = [(weight.copy(), bias.copy()) for weight, bias in self.layers]
+        return NumpyMLP(layers, "relu" if self.relu else "tanh", self.out_size)
+
     def __call__(self, x: np.ndarray) -> np.ndarray:
         last = len(self.layers) - 1
         for index, (weight, bias) in enumerate(self.layers):

@@ -15,6 +15,13 @@ Reads top to bottom like CleanRL's ``ppo.py``: ``act`` answers a batch of decisi
 4. the observation normalizer absorbs the buffer (after the update, so that the log-probs
    recorded during collection and recomputed during the update use the same normalization).
 
+With ``overlap_updates`` the brain calls ``start_update`` instead of ``update``: the same
+update runs in a thread while recording goes on into a second buffer and acting on copies of
+the weights (``act`` reads views of the parameters, which the optimizer writes in place);
+``finish_update`` waits for it, then acting takes the new weights and the normalizer absorbs
+the buffer, as ``update`` ends. Collecting thus goes on during the update (one update of
+policy lag) on the core the update, pinned to one torch thread, leaves free.
+
 ``update`` returns the mean losses and the diagnostics CleanRL and SB3 log: entropy (and,
 for discrete actions, its fraction of the uniform policy's), approx-KL, clip fraction and the
 extrinsic head's explained variance; the minibatches only stack tensors, reduced once.
@@ -23,6 +30,8 @@ extrinsic head's explained variance; the minibatches only stack tensors, reduced
 from __future__ import annotations
 
 import math
+import threading
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -95,6 +104,13 @@ class PPO:
         self.log_std = self.network.log_std.detach().numpy()
         self.normalizer = RunningNormalizer(obs_size) if net.normalize else IdentityNormalizer(0)
         self.buffer = RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space)
+        overlap = settings.overlap_updates and not acting_only
+        self._spare_buffer = (
+            RolloutBuffer(self.hp.buffer_size, max_batch, obs_size, space) if overlap else None
+        )
+        """``overlap_updates``: the buffer recording goes on into while an update runs."""
+        self._running: _UpdateThread | None = None
+        """``overlap_updates``: the update in flight and the buffer it learns from."""
         self.signal_reward_means: dict[str, float] = {}
         self.steps = 0
         self.updates = 0
@@ -178,10 +194,10 @@ class PPO:
 
     # -- learning -----------------------------------------------------------------------------
     def _targets(
-        self, obs: torch.Tensor, next_obs: torch.Tensor, actions: torch.Tensor
+        self, buf: RolloutBuffer, obs: torch.Tensor, next_obs: torch.Tensor, actions: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Summed advantages [N], per-signal returns [N, S] and old values [N, S]."""
-        buf, size = self.buffer, self.buffer.size
+        size = buf.size
         with torch.no_grad():
             values = self.network.split(self.network(obs))[1].double().numpy()
             next_values = self.network.split(self.network(next_obs))[1].double().numpy()
@@ -224,7 +240,21 @@ class PPO:
     def update(self) -> dict[str, float]:
         """One PPO update on the whole buffer; raises ``TrainingDiverged`` on a NaN/inf loss."""
         self.updates += 1
-        buf, size, hp = self.buffer, self.buffer.size, self.hp
+        statistics = self._learn(self.buffer, self.steps, self.generator)
+        self._absorb(self.buffer)
+        return statistics
+
+    def _absorb(self, buf: RolloutBuffer) -> None:
+        """After an update: the normalizer absorbs the buffer it learned from, which empties."""
+        self.normalizer.update(buf.obs[: buf.size])
+        buf.clear()
+
+    def _learn(
+        self, buf: RolloutBuffer, steps: int, generator: torch.Generator
+    ) -> dict[str, float]:
+        """The update's optimizer steps on ``buf``, with the schedules at ``steps`` and the
+        minibatch order from ``generator``; the normalizer and ``buf`` stay as they are."""
+        size, hp = buf.size, self.hp
         obs = torch.from_numpy(self.normalizer.normalize(buf.obs[:size]))
         next_obs = torch.from_numpy(self.normalizer.normalize(buf.next_obs[:size]))
         actions = torch.from_numpy(buf.actions[:size])
@@ -232,14 +262,12 @@ class PPO:
         # An all-allowed mask changes no logit; skipping it saves two ops per minibatch.
         all_allowed = buf.masks is None or bool(buf.masks[:size].all())
         masks = None if all_allowed else torch.from_numpy(buf.masks[:size])
-        advantages, returns, old_values = self._targets(obs, next_obs, actions)
+        advantages, returns, old_values = self._targets(buf, obs, next_obs, actions)
         # A NaN/inf target would make the value loss non-finite in some minibatch; stop before
         # the first minibatch so that no parameter moves.
         self._check_finite("value", returns.sum() + advantages.sum())
 
-        lr, beta, epsilon = (
-            s.at(self.steps) for s in (self.learning_rate, self.beta, self.epsilon)
-        )
+        lr, beta, epsilon = (s.at(steps) for s in (self.learning_rate, self.beta, self.epsilon))
         for group in self.optimizer.param_groups:
             group["lr"] = lr
         if hp.normalize_advantage and size > 1:
@@ -250,7 +278,7 @@ class PPO:
         signal_losses: list[float] = []
         columns = [obs, actions, old_log_probs, advantages, returns, old_values, next_obs]
         for _ in range(hp.num_epoch):
-            order = torch.randperm(size, generator=self.generator)
+            order = torch.randperm(size, generator=generator)
             # One gather per column per epoch; each minibatch is then a slice (a view).
             shuffled = [column[order] for column in columns]
             shuffled_masks = None if masks is None else masks[order]
@@ -283,8 +311,6 @@ class PPO:
                     signal_losses.append(self._update_signals(mb_obs, mb_actions, mb_next))
         max_entropy = self._uniform_entropy(masks, size)
         explained = explained_variance(old_values[:, 0], returns[:, 0])
-        self.normalizer.update(buf.obs[:size])
-        buf.clear()
         # One reduction per update: the minibatches only kept their losses and log-ratios.
         ratio_statistics = _ratio_statistics(torch.cat(log_ratios), epsilon)
         means = torch.cat([torch.stack(history).mean(0), ratio_statistics, explained.view(1)])
@@ -303,6 +329,40 @@ class PPO:
             "learning_rate": lr,
             **{f"{name}_reward": value for name, value in self.signal_reward_means.items()},
         }
+
+    # -- overlapped updates (``overlap_updates``) -------------------------------------------
+    def start_update(self) -> None:
+        """Start the update of the full buffer in a thread and return at once: recording goes
+        on into the spare buffer, acting on copies of the weights (the update writes the
+        parameters ``self.policy`` views) and on the normalizer as it is. One update at a
+        time: ``finish_update`` the one in flight first."""
+        if self._running is not None:
+            raise RuntimeError("an update is in flight: finish_update() it first")
+        assert self._spare_buffer is not None, "overlap_updates is off"
+        full, self.buffer, self._spare_buffer = self.buffer, self._spare_buffer, None
+        self.policy = self.policy.copy()
+        self.log_std = self.log_std.copy()
+        self.updates += 1
+        steps = self.steps  # the schedules' point: recording goes on counting meanwhile
+        # The update shuffles with a generator of its own, seeded here from the learner's:
+        # acting draws from the learner's meanwhile, and a seeded run still repeats.
+        seed = int(torch.randint(2**62, (1,), generator=self.generator))
+        shuffling = torch.Generator().manual_seed(seed)
+        self._running = _UpdateThread(full, lambda: self._learn(full, steps, shuffling))
+
+    def finish_update(self) -> dict[str, float] | None:
+        """Wait for the update in flight, if any; then act on its weights and let the
+        normalizer absorb its buffer. Its statistics (``None`` if none was in flight); its
+        exception (``TrainingDiverged``) is raised here."""
+        if self._running is None:
+            return None
+        running, self._running = self._running, None
+        statistics = running.result()
+        self.policy = self.network.numpy_policy()
+        self.log_std = self.network.log_std.detach().numpy()
+        self._absorb(running.buffer)
+        self._spare_buffer = running.buffer
+        return statistics
 
     def _uniform_entropy(self, masks: torch.Tensor | None, size: int) -> float | None:
         """Mean entropy of the uniform policy over each row's allowed actions (the largest a
@@ -378,6 +438,31 @@ class PPO:
             if not self.acting_only:
                 parts[f"{name}_optimizer"] = signal.optimizer
         return parts
+
+
+class _UpdateThread:
+    """One update running in a thread of its own, and the buffer it learns from."""
+
+    def __init__(self, buffer: RolloutBuffer, update: Callable[[], dict[str, float]]) -> None:
+        self.buffer = buffer
+        self._statistics: dict[str, float] | None = None
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, args=(update,), name="ppo-update")
+        self._thread.start()
+
+    def _run(self, update: Callable[[], dict[str, float]]) -> None:
+        try:
+            self._statistics = update()
+        except BaseException as error:  # raised again in the thread that waits for it
+            self._error = error
+
+    def result(self) -> dict[str, float]:
+        """Wait for the update; its statistics, or its exception raised in this thread."""
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        assert self._statistics is not None
+        return self._statistics
 
 
 def explained_variance(values: torch.Tensor, returns: torch.Tensor) -> torch.Tensor:

@@ -7,12 +7,12 @@ ready (PPO: ``buffer_size`` transitions; SAC: every ``steps_per_update``). ``ste
 control steps summed over copies, like ML-Agents' step counter.
 
 Checkpoints are synchronization points: every running episode is ended (truncated, so the
-learners bootstrap) and every copy restarts after the checkpoint is written. A resumed run
-restores the learners (weights, optimizers, normalizers, counters, random state, rollout
-buffer) and the world's episode count (its only random state), then restarts every copy,
-so it continues exactly as the uninterrupted run continued after that checkpoint (a replay
-buffer is restored only with ``save_replay_buffer``). Ctrl-C is caught between steps and
-writes a checkpoint.
+learners bootstrap), the updates in flight (``overlap_updates``) are waited for, and every
+copy restarts after the checkpoint is written. A resumed run restores the learners (weights,
+optimizers, normalizers, counters, random state, rollout buffer) and the world's episode
+count (its only random state), then restarts every copy, so it continues exactly as the
+uninterrupted run continued after that checkpoint (a replay buffer is restored only with
+``save_replay_buffer``). Ctrl-C is caught between steps and writes a checkpoint.
 
 Where the transitions come from is a ``Collector``: this process's episode loop
 (``LocalCollector``, one control step per call), or rollout workers on a Ray cluster
@@ -352,6 +352,7 @@ def _run(
             if collector.total_steps >= next_checkpoint:
                 next_checkpoint += every
                 last = _checkpoint(prepared, collector, run_dir, tally.total)
+    _finish_updates(prepared.brains)  # the last row counts the statistics of every update
     logged = row["steps"] if row else started
     if collector.total_steps > logged:
         row = log()
@@ -413,9 +414,18 @@ def _config(prepared: PreparedRun, seed: int, n_envs: int, every: int, log: int)
 def _checkpoint(prepared: PreparedRun, collector: Collector, run_dir: Path, episodes: int) -> Path:
     steps = collector.total_steps
     state = {"steps": steps, "episodes": episodes, **collector.sync()}
+    _finish_updates(prepared.brains)
     path = checkpoint_path(run_dir, steps)
     save_checkpoint(path, prepared.brains, state)
     return path
+
+
+def _finish_updates(brains: dict[str, Brain]) -> None:
+    """Wait for the updates in flight (``overlap_updates``): a checkpoint then holds every
+    brain as its last update left it, with an empty spare buffer, which is what a resumed
+    run starts from too."""
+    for brain in brains.values():
+        brain.finish_update()
 
 
 def _resume(prepared: PreparedRun, collector: Collector, path: Path) -> int:

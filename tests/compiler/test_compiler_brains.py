@@ -122,8 +122,8 @@ CASES = [
             "tree.xml:6:3: error: brain 'nav': time_horizon: Input should be greater than 0, got 0",
             "tree.xml:7:3: error: brain 'nav': unknown key 'colour' (valid keys: 'algorithm', "
             "'observations', 'actions', 'hyperparameters', 'network_settings', "
-            "'reward_signals', 'rewards', 'time_horizon', 'action_repeat', 'max_steps', "
-            "'init_from', 'frozen', 'seed')",
+            "'reward_signals', 'rewards', 'time_horizon', 'overlap_updates', "
+            "'action_repeat', 'max_steps', 'init_from', 'frozen', 'seed')",
         ],
     ),
     (
