@@ -64,12 +64,12 @@ EPOCHS = 3
 GYM_ID = "mdrlbt/FireRescue1-v0"
 
 
-def _mdrlbt_round(tree: Path, steps: int, seed: int) -> float:
+def train_round(tree: Path, steps: int, seed: int, n_envs: int = N_ENVS) -> float:
     from mdrlbt.training import train
 
     with tempfile.TemporaryDirectory() as run_dir:
         run = lambda: train(  # noqa: E731
-            tree, steps, Path(run_dir) / "run", seed=seed, n_envs=N_ENVS,
+            tree, steps, Path(run_dir) / "run", seed=seed, n_envs=n_envs,
             checkpoint_every=10 * steps, log_every=10 * steps,
         )  # fmt: skip
         result, seconds = timed(run)
@@ -101,19 +101,19 @@ def bench_tree(folder: Path, overlap_updates: bool = False) -> Path:
 
 def mdrlbt_round(steps: int, seed: int) -> float:
     with tempfile.TemporaryDirectory() as folder:
-        return _mdrlbt_round(bench_tree(Path(folder)), steps, seed)
+        return train_round(bench_tree(Path(folder)), steps, seed)
 
 
 def mdrlbt_overlapped_round(steps: int, seed: int) -> float:
     with tempfile.TemporaryDirectory() as folder:
-        return _mdrlbt_round(bench_tree(Path(folder), overlap_updates=True), steps, seed)
+        return train_round(bench_tree(Path(folder), overlap_updates=True), steps, seed)
 
 
 def mdrlbt_sac_round(steps: int, seed: int) -> float:
     """The BT_sac tree at its own settings (discrete SAC, n-step 5, action repeat 3): the
     update-to-data ratio that learns fire_rescue_1 (README, Defaults). SB3 has no discrete
     SAC, so this row has no peer; the floor beside it bounds it."""
-    return _mdrlbt_round(SAC_TREE, steps, seed)
+    return train_round(SAC_TREE, steps, seed)
 
 
 def _sb3_round(make_env: Callable[[int], object], steps: int, seed: int) -> float:
@@ -162,23 +162,23 @@ def sb3_batched_round(steps: int, seed: int) -> float:
     return _sb3_round(_batched_vec_env, steps, seed)
 
 
-def floor_round(steps: int, seed: int) -> float:
+def floor_round(steps: int, seed: int, n_envs: int = N_ENVS) -> float:
     import numpy as np
 
     from mdrlbt.sim.world import World
 
     def run() -> int:
-        world = World("fire_rescue_1", N_ENVS, seed=seed)
+        world = World("fire_rescue_1", n_envs, seed=seed)
         rng = np.random.default_rng(seed)
         world.reset()
-        for _ in range(steps // N_ENVS):
-            world.set_actions(rng.integers(0, 4, N_ENVS))
+        for _ in range(steps // n_envs):
+            world.set_actions(rng.integers(0, 4, n_envs))
             world.step()
             world.observe(["rays", "target", "self"])
             finished = world.state.finished
             if finished.any():
                 world.reset(finished)
-        return steps // N_ENVS * N_ENVS
+        return steps // n_envs * n_envs
 
     stepped, seconds = timed(run)
     return stepped / seconds
