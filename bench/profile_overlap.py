@@ -3,14 +3,14 @@
 
     python bench/profile_overlap.py [--steps 131072]
 
-Trains ``bench_train``'s BT_ppo tree (the peer's PPO sizes) three times, each in a fresh
-interpreter under ``py-spy record`` (100 Hz, every thread, idle samples kept): without the
-setting, with it, and with it under ``--gil`` (only the thread holding the interpreter lock
-is sampled). Prints, from the sample counts: the seconds the main thread ran (the run's
-wall time, start-up included), the seconds spent in ``PPO._learn`` (the update), the update
-thread's idle seconds, and the seconds it held the lock. If the lock limited the overlap,
-the update thread would hold it much of its time or wait on it (idle); if the cores do, it
-runs busy but slower than the same updates between rollouts.
+Trains ``bench_train``'s BT_ppo tree (the peer's PPO sizes) four times, each in a fresh
+interpreter under ``py-spy record`` (100 Hz, every thread): without the setting, with it,
+with it sampling only threads on a CPU, and with it under ``--gil`` (only the thread
+holding the interpreter lock is sampled). Prints, from the sample counts: the seconds the
+main thread ran (the run's wall time, start-up included), the seconds spent in
+``PPO._learn`` (the update), each thread's seconds off a CPU (waiting for the lock, a core
+or the other thread: the every-thread count less the CPU-only run's, so approximate), and
+the seconds the update held the lock.
 """
 
 from __future__ import annotations
@@ -38,14 +38,15 @@ with tempfile.TemporaryDirectory() as folder:
 """
 
 
-def sampled(steps: int, overlap: bool, gil: bool) -> Counter[str]:
-    """Seconds of samples per (thread, what): ``all``, ``learn``, ``idle``."""
+def sampled(steps: int, overlap: bool, mode: str) -> Counter[str]:
+    """Seconds of samples per (thread, what): ``all`` and ``learn`` (in ``PPO._learn``).
+    ``mode``: ``--idle`` samples every thread (wall time), ``--gil`` only the one holding
+    the lock, ``""`` only threads on a CPU (py-spy's default drops idle ones)."""
     code = TRAIN.format(bench=str(Path(__file__).resolve().parent), overlap=overlap, steps=steps)
     with tempfile.TemporaryDirectory() as folder:
         raw = Path(folder) / "samples.txt"
-        flags = ["--gil"] if gil else ["--idle"]
-        command = [PY_SPY, "record", "--threads", *flags, "--format", "raw", "-r", str(RATE),
-                   "-o", str(raw), "--", sys.executable, "-c", code]  # fmt: skip
+        command = [PY_SPY, "record", "--threads", *([mode] if mode else []), "--format", "raw",
+                   "-r", str(RATE), "-o", str(raw), "--", sys.executable, "-c", code]  # fmt: skip
         subprocess.run(command, check=True, capture_output=True)
         seconds: Counter[str] = Counter()
         for line in raw.read_text().splitlines():
@@ -56,8 +57,6 @@ def sampled(steps: int, overlap: bool, gil: bool) -> Counter[str]:
             seconds[f"{thread} all"] += value
             if any(frame.startswith("PPO._learn ") for frame in frames):
                 seconds[f"{thread} learn"] += value
-            if "(idle)" in frames[-1] or frames[-1].startswith(("wait ", "acquire")):
-                seconds[f"{thread} idle"] += value
         return seconds
 
 
@@ -65,16 +64,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=131_072)
     flags = parser.parse_args()
-    plain = sampled(flags.steps, overlap=False, gil=False)
-    overlapped = sampled(flags.steps, overlap=True, gil=False)
-    locked = sampled(flags.steps, overlap=True, gil=True)
+    plain = sampled(flags.steps, overlap=False, mode="--idle")
+    overlapped = sampled(flags.steps, overlap=True, mode="--idle")
+    running = sampled(flags.steps, overlap=True, mode="")
+    locked = sampled(flags.steps, overlap=True, mode="--gil")
+    idle = {name: overlapped[f"{name} all"] - running[f"{name} all"] for name in ("main", "update")}
     print(f"{flags.steps:,} env-steps of the BT_ppo tree at the peer's PPO sizes")
     print(f"without overlap_updates: main thread {plain['main all']:.1f} s, "
           f"of which updates {plain['main learn']:.1f} s")  # fmt: skip
     print(f"with overlap_updates   : main thread {overlapped['main all']:.1f} s "
-          f"(idle {overlapped['main idle']:.1f} s); update thread {overlapped['update all']:.1f} s "
-          f"(idle {overlapped['update idle']:.1f} s), holding the lock "
-          f"{locked['update all']:.1f} s (main thread {locked['main all']:.1f} s)")  # fmt: skip
+          f"(off a CPU about {idle['main']:.1f} s); update thread "
+          f"{overlapped['update all']:.1f} s (off a CPU about {idle['update']:.1f} s), holding "
+          f"the lock {locked['update all']:.1f} s "
+          f"(main thread {locked['main all']:.1f} s)")  # fmt: skip
 
 
 if __name__ == "__main__":
