@@ -26,6 +26,7 @@ from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 
 class Inverter(DecoratorNode):
     __slots__ = ()
+    passes_running = True
 
     def execute_tick(self) -> Status:
         self.status = RUNNING
@@ -42,6 +43,7 @@ class Inverter(DecoratorNode):
 
 class ForceSuccess(DecoratorNode):
     __slots__ = ()
+    passes_running = True
     forced = SUCCESS
 
     def execute_tick(self) -> Status:
@@ -64,6 +66,7 @@ class KeepRunningUntilFailure(DecoratorNode):
     """SUCCESS of the child becomes RUNNING (the child restarts next tick); FAILURE ends it."""
 
     __slots__ = ()
+    passes_running = True
 
     def execute_tick(self) -> Status:
         self.status = RUNNING
@@ -84,6 +87,7 @@ class CountedLoop(DecoratorNode):
     may have changed it); its RepeatNode reads ``num_cycles`` once per tick."""
 
     __slots__ = ("_limit_port", "_count")
+    passes_running = True  # the count only moves when the child completes
     limit_port: ClassVar[str]
     repeats_on: ClassVar[Status]
     ends_on: ClassVar[Status]
@@ -159,6 +163,7 @@ class RunOnce(DecoratorNode):
     default) or the status the child returned, forever."""
 
     __slots__ = ("_then_skip_port", "_done", "_result")
+    passes_running = True  # its port is read only once the child has completed
 
     def setup(self) -> None:
         self._then_skip_port = self.ports["then_skip"]

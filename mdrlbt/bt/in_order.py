@@ -31,6 +31,7 @@ class InOrderControl(ControlNode):
     once (from IDLE)."""
 
     __slots__ = ("_index", "_skipped")
+    passes_running = True
     stops_on: ClassVar[Status]
     passes_on: ClassVar[Status]
     asynchronous: ClassVar[bool] = False

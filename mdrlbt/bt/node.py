@@ -55,6 +55,14 @@ class TreeNode:
 
     __slots__ = ("name", "kind", "status", "children", "tree", "blackboard", "ports")
     category: ClassVar[Category] = Category.ACTION
+    passes_running: ClassVar[bool] = False
+    """Re-ticked while its running child stays RUNNING, the node only ticks that child again
+    and returns RUNNING, reading nothing but its ports and blackboard (no clock): under a
+    path of such nodes a parked leaf decides the whole tick (:meth:`Tree.park`). Only a
+    tree's own nodes write its blackboard, and a parked tree's nodes do not tick."""
+    can_park: ClassVar[bool] = False
+    """A leaf whose tick while RUNNING its waker can repeat for every copy at once; the
+    blueprint sets its ``may_park`` when every node above it ``passes_running``."""
 
     def __init__(
         self,

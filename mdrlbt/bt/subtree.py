@@ -11,6 +11,7 @@ from mdrlbt.bt.status import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Status
 class SubTreeNode(DecoratorNode):
     __slots__ = ()
     category = Category.SUBTREE
+    passes_running = True
 
     def execute_tick(self) -> Status:
         if self.status is IDLE:

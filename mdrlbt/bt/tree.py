@@ -13,6 +13,14 @@ tick. A node that finished a child synchronously and wants the tree ticked again
 ``tree.emit_wake_up()`` and returns RUNNING: :meth:`Tree.tick_once` then ticks the root again
 in the same call (BT.CPP's ``tickOnce``), :meth:`Tree.tick_exactly_once` does not.
 
+A tree can be *parked*: a leaf that returns RUNNING below a path of nodes that only pass
+RUNNING up (``passes_running``; the blueprint marks such leaves ``may_park``) calls
+:meth:`Tree.park` with its waker, an object that can tell for many trees at once when that
+leaf's next tick would differ. Until then a tick of the tree would repeat the last one
+exactly (the same statuses, the same request to the waker), so whoever ticks many trees (the
+episode loop) may leave a parked tree alone and have its waker renew the request instead.
+``waker`` is set by the last pass of :meth:`tick_once` only.
+
 Ticking is recursive (a parent calls its child), so a very deep tree needs a deep Python
 stack: ``Tree`` raises ``sys.getrecursionlimit()`` to fit its depth when built (Python 3.11+
 runs Python-to-Python calls without using the C stack, so this is safe for deep trees).
@@ -45,7 +53,9 @@ def ensure_stack_for_depth(depth: int) -> None:
 class Tree:
     """An executable tree; see the module docstring."""
 
-    __slots__ = ("root", "nodes", "blackboard", "context", "clock", "name", "depth", "woken")
+    __slots__ = (
+        "root", "nodes", "blackboard", "context", "clock", "name", "depth", "woken", "waker",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -62,10 +72,17 @@ class Tree:
         self.nodes: list[TreeNode] = []
         self.depth = 0
         self.woken = False
+        self.waker: Any = None
+        """Who can tell when the parked tree must be ticked again; None: not parked."""
 
     def emit_wake_up(self) -> None:
         """Ask for the root to be ticked again at once (BT.CPP's ``emitWakeUpSignal``)."""
         self.woken = True
+
+    def park(self, waker: Any) -> None:
+        """Called by a ``may_park`` leaf returning RUNNING: ``waker`` knows when its next tick
+        would change anything (see the module docstring)."""
+        self.waker = waker
 
     def _take_wake_up(self) -> bool:
         woken, self.woken = self.woken, False
@@ -78,14 +95,17 @@ class Tree:
 
     def tick_exactly_once(self) -> Status:
         """Tick the root exactly once (BT.CPP's ``tickExactlyOnce``)."""
+        self.waker = None
         return self._finish(self.root.execute_tick())
 
     def tick_once(self) -> Status:
         """Tick the root, and again at once while it is RUNNING after a node asked for a
         wake-up (BT.CPP's ``tickOnce``)."""
         root = self.root
+        self.waker = None
         status = root.execute_tick()
         while status is RUNNING and self._take_wake_up():
+            self.waker = None
             status = root.execute_tick()
         return self._finish(status)
 
@@ -102,6 +122,7 @@ class Tree:
     def halt(self) -> None:
         """Halt every RUNNING node (the root first, recursively) and reset all to IDLE."""
         root = self.root
+        self.waker = None
         if root.status is RUNNING:
             root.halt()
         for node in self.nodes:

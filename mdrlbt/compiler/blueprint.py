@@ -66,6 +66,10 @@ class Blueprint:
     scopes: tuple[ScopePlan, ...]
     depth: int
     brains: dict[str, Any]
+    parkable: tuple[int, ...] = ()
+    """The nodes (indices into ``nodes``) that may park their tree: leaves that ``can_park``,
+    with no condition scripts on them or above them, below nodes that all ``passes_running``
+    (:func:`parkable_leaves`)."""
 
     def instantiate(
         self,
@@ -112,6 +116,8 @@ class Blueprint:
                 )
             stack.append(node)
             nodes.append(node)
+        for index in self.parkable:
+            nodes[index].may_park = True
         tree.root = stack[-1]
         tree.nodes = nodes
         tree.depth = self.depth
@@ -126,6 +132,33 @@ class Blueprint:
             self.instantiate(context=None if context_of is None else context_of(i), clock=clock)
             for i in range(count)
         ]
+
+
+def parkable_leaves(plans: tuple[NodePlan, ...]) -> tuple[int, ...]:
+    """The leaves of the post-ordered ``plans`` that may park their tree (``Tree.park``)."""
+    parent = [-1] * len(plans)
+    stack: list[int] = []
+    for index, plan in enumerate(plans):
+        if plan.child_count:
+            for child in stack[-plan.child_count :]:
+                parent[child] = index
+            del stack[-plan.child_count :]
+        stack.append(index)
+
+    def passes(index: int) -> bool:
+        plan = plans[index]
+        return plan.node_class.passes_running and not plan.conditions
+
+    parkable = []
+    for index, plan in enumerate(plans):
+        if plan.child_count or not plan.node_class.can_park or plan.conditions:
+            continue
+        above = parent[index]
+        while above >= 0 and passes(above):
+            above = parent[above]
+        if above < 0:
+            parkable.append(index)
+    return tuple(parkable)
 
 
 def _make_blackboards(scopes: tuple[ScopePlan, ...], root: Blackboard) -> list[Blackboard]:

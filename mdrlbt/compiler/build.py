@@ -17,6 +17,7 @@ from mdrlbt.compiler.blueprint import (
     NodePlan,
     PortPlan,
     ScopePlan,
+    parkable_leaves,
 )
 from mdrlbt.compiler.context import COMMON_ATTRIBUTES, CheckContext, cached_script
 from mdrlbt.dsl.model import NodeDoc
@@ -118,4 +119,6 @@ def build_blueprint(ctx: CheckContext) -> Blueprint:
     brains: dict[str, Any] = {}
     for brain_name, brain in doc.brains.items():
         brains[brain_name] = BrainSettings.model_validate(brain.settings)
-    return Blueprint(doc.name or doc.main_tree, tuple(plans), tuple(scopes), deepest, brains)
+    nodes = tuple(plans)
+    name = doc.name or doc.main_tree
+    return Blueprint(name, nodes, tuple(scopes), deepest, brains, parkable_leaves(nodes))

@@ -19,6 +19,11 @@ evaluation (``EpisodeLoop.tick`` and ``_advance``):
    contacts, broken rules, completed tasks, picked items, progress toward the target) go
    to the learning nodes that acted.
 
+In step 1 a tree that a waiting leaf parked (``Tree.park``: a ``MoveTo`` on its way, below
+nodes that only pass RUNNING up) is ticked only when its waker (the navigator) says the tick
+would change something; otherwise the waker renews the leaf's request, which is all the tick
+would have done. Parking changes no result (with ``wakers`` cleared every tree is ticked).
+
 A tree ticked again in step 2 re-runs, at the same simulated time, whatever its parents tick
 before the option node: conditions, reactive re-checks and decorators see an unchanged world
 and give the same answers; learning action nodes ask only once per control step. A node
@@ -55,7 +60,7 @@ from typing import Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
-from mdrlbt.bt.status import Status
+from mdrlbt.bt.status import RUNNING, Status
 from mdrlbt.bt.tree import Tree
 from mdrlbt.learning.brains import Brain
 from mdrlbt.learning.option_brain import OptionBrain
@@ -68,6 +73,15 @@ class DecisionSource(Protocol):
     """Answers scripted requests (``MoveTo``'s navigator) between the ticks and the step."""
 
     def answer(self) -> None: ...
+
+
+class Waker(DecisionSource, Protocol):
+    """A decision source whose requesting leaves park their trees (``Tree.park``)."""
+
+    def wake(self, copies: npt.NDArray[np.intp]) -> npt.NDArray[np.bool_]:
+        """Of ``copies`` (parked on this waker), those whose tree must be ticked now; the
+        requests of the others are renewed as their ticks would renew them."""
+        ...
 
 
 class ScenarioWorld(Protocol):
@@ -179,7 +193,16 @@ class EpisodeLoop:
         self.learning = learning
         """Route the per-step rewards to the brains (off when evaluating: nothing learns)."""
         self.max_rounds = max_rounds
+        self.wakers: list[Waker] = [
+            a  # type: ignore[misc]
+            for a in self.answerers
+            if callable(getattr(a, "wake", None))
+        ]
+        """The answerers that parked trees wait on; cleared, every tree is ticked on every
+        step (the same results, more slowly)."""
         n = world.n_envs
+        self.parked_on = np.full(n, -1, dtype=np.int8)
+        """Each copy's waker (an index into ``wakers``) while its tree is parked, else -1."""
         self.copies = np.arange(n)
         self.statuses = np.zeros(n, dtype=np.int8)
         self.rounds_used = 0
@@ -201,20 +224,45 @@ class EpisodeLoop:
         decision request; returns every copy's last root status (``Status`` values)."""
         for brain in self.brains:
             brain.new_control_step()
-        trees, statuses = self.trees, self.statuses
-        for copy in copies.tolist():
-            statuses[copy] = trees[copy].tick_once()
+        self._tick_trees(self._awake(copies) if self.wakers else copies)
         self.rounds_used = 0
         for _ in range(self.max_rounds):
             again = self._answer_options()
             if again is None:
                 break
             self.rounds_used += 1
-            for copy in again.tolist():
-                statuses[copy] = trees[copy].tick_once()
+            self._tick_trees(again)
         for brain in self.brains:
             brain.answer()
-        return statuses
+        return self.statuses
+
+    def _awake(self, copies: np.ndarray) -> np.ndarray:
+        """``copies`` less those whose tree stays parked this step (their wakers renewed their
+        requests)."""
+        parked_on = self.parked_on
+        waiting = copies[parked_on[copies] >= 0]
+        if len(waiting) == 0:
+            return copies
+        resting = np.zeros(len(parked_on), dtype=bool)
+        for index, waker in enumerate(self.wakers):
+            mine = waiting[parked_on[waiting] == index]
+            if len(mine):
+                resting[mine[~waker.wake(mine)]] = True
+        return copies[~resting[copies]]
+
+    def _tick_trees(self, copies: np.ndarray) -> None:
+        """Tick the trees of ``copies`` once each, noting which of them parked."""
+        trees, statuses, parked_on, wakers = self.trees, self.statuses, self.parked_on, self.wakers
+        parked_on[copies] = -1
+        for copy in copies.tolist():
+            tree = trees[copy]
+            status = tree.tick_once()
+            statuses[copy] = status
+            waker = tree.waker
+            if waker is not None and status is RUNNING:
+                for index, known in enumerate(wakers):
+                    if known is waker:
+                        parked_on[copy] = index
 
     def _answer_options(self) -> np.ndarray | None:
         answered: list[np.ndarray] = []
@@ -278,6 +326,7 @@ class EpisodeLoop:
         """Halt the trees of ``copies`` (their running learning nodes end truncated) and hand
         every closed transition to the learners; trees of normal nodes are built anew."""
         trees = self.trees
+        self.parked_on[copies] = -1
         if self.rebuild is not None:
             for copy in copies.tolist():
                 trees[copy] = self.rebuild(copy)

@@ -197,32 +197,31 @@ def segments_clear(
     so a way passing diagonally close to a corner counts as blocked: safe for navigation)
     and the segment is clipped against it in the wall's frame (slab test)."""
     shape = np.broadcast_shapes(start.shape, end.shape)[:-1]
-    clear = np.ones(shape, dtype=bool)
-    # One wall at a time over whole arrays: walls are few and rows many, and a reduction over
-    # a short last axis of walls costs numpy far more than these few passes.
-    for wall in range(walls.count):
-        cos, sin = walls.cos[wall], walls.sin[wall]
-        entry = np.zeros(shape)
-        leave = np.ones(shape)
-        from_x = start[..., 0] - walls.centre[wall, 0]
-        from_y = start[..., 1] - walls.centre[wall, 1]
-        to_x = end[..., 0] - walls.centre[wall, 0]
-        to_y = end[..., 1] - walls.centre[wall, 1]
-        local_from = (from_x * cos + from_y * sin, -from_x * sin + from_y * cos)
-        local_to = (to_x * cos + to_y * sin, -to_x * sin + to_y * cos)
-        for axis in (0, 1):
-            a = local_from[axis]
-            along = local_to[axis] - a
-            grown = walls.half[wall, axis] + radius
-            flat = np.abs(along) < 1e-12
-            with np.errstate(divide="ignore", invalid="ignore"):
-                inverse = 1.0 / np.where(flat, 1.0, along)
-                t1 = (-grown - a) * inverse
-                t2 = (grown - a) * inverse
-            inside_slab = np.abs(a) < grown
-            t_low = np.where(flat, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
-            t_high = np.where(flat, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
-            np.maximum(entry, t_low, out=entry)
-            np.minimum(leave, t_high, out=leave)
-        clear &= entry > leave
-    return clear
+    if walls.count == 0:
+        return np.ones(shape, dtype=bool)
+    # Walls on a leading axis: each numpy pass covers every wall, and the final reduction
+    # runs over whole rows rather than along a short last axis.
+    lead = (walls.count,) + (1,) * len(shape)
+    centre_x, centre_y = walls.centre[:, 0].reshape(lead), walls.centre[:, 1].reshape(lead)
+    cos, sin = walls.cos.reshape(lead), walls.sin.reshape(lead)
+    entry = np.zeros((walls.count, *shape))
+    leave = np.ones((walls.count, *shape))
+    from_x, from_y = start[..., 0] - centre_x, start[..., 1] - centre_y
+    to_x, to_y = end[..., 0] - centre_x, end[..., 1] - centre_y
+    local_from = (from_x * cos + from_y * sin, -from_x * sin + from_y * cos)
+    local_to = (to_x * cos + to_y * sin, -to_x * sin + to_y * cos)
+    for axis in (0, 1):
+        a = local_from[axis]
+        along = local_to[axis] - a
+        grown = walls.half[:, axis].reshape(lead) + radius
+        flat = np.abs(along) < 1e-12
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inverse = 1.0 / np.where(flat, 1.0, along)
+            t1 = (-grown - a) * inverse
+            t2 = (grown - a) * inverse
+        inside_slab = np.abs(a) < grown
+        t_low = np.where(flat, np.where(inside_slab, -np.inf, np.inf), np.minimum(t1, t2))
+        t_high = np.where(flat, np.where(inside_slab, np.inf, -np.inf), np.maximum(t1, t2))
+        np.maximum(entry, t_low, out=entry)
+        np.minimum(leave, t_high, out=leave)
+    return np.all(entry > leave, axis=0)

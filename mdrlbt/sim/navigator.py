@@ -114,6 +114,8 @@ class Navigator:
         """The episode each copy's steering state belongs to: a new one starts afresh, so an
         episode steers the same whichever episodes its copy played before."""
         self.path_radius = world.config.agent.radius + PATH_MARGIN
+        self._reach2 = np.array([float(r) ** 2 for r in world.rules.reach_radius])
+        """Each object's squared reach radius, as ``MoveTo`` computes it."""
         self._task_radius = self._rule_radii()
 
     def _rule_radii(self) -> npt.NDArray[np.float64]:
@@ -135,6 +137,25 @@ class Navigator:
 
     def cancel(self, copy: int) -> None:
         self.requested[copy] = False
+
+    def wake(self, copies: npt.NDArray[np.intp]) -> npt.NDArray[np.bool_]:
+        """Of ``copies``, whose trees a RUNNING ``MoveTo`` parked, those whose MoveTo would not
+        return RUNNING if ticked now (its object gone, unreachable, or within reach: the
+        same tests, in the same arithmetic, as ``MoveTo.tick``); the others' requests are
+        renewed, as their ticks would."""
+        world = self.world
+        goal = self.goal[copies]
+        goal_xy = world.state.object_xy[copies, goal]
+        agent_xy = world.agent_xy[copies]
+        dx = goal_xy[:, 0] - agent_xy[:, 0]
+        dy = goal_xy[:, 1] - agent_xy[:, 1]
+        woken = (
+            ~world.state.visible[copies, goal]
+            | self.unreachable[copies]
+            | (dx * dx + dy * dy <= self._reach2[goal])
+        )
+        self.requested[copies[~woken]] = True
+        return woken
 
     def can_reach(self, copy: int, obj: int) -> bool:
         world = self.world

@@ -206,12 +206,22 @@ class MoveTo(_ScenarioLeaf, ActionNode):
     reached; then RUNNING while moving; SUCCESS when the agent comes within the object's
     reach radius or the object is used up on the way (the world marks the task done on the
     step the agent reaches it); FAILURE if it becomes unreachable.
+
+    While it keeps RUNNING, its tick only asks the navigator again (a ``{key}`` object is
+    read again, but nothing writes the blackboard of a tree that waits), so a MoveTo under
+    nodes that pass RUNNING up parks its tree: the navigator (``Navigator.wake``) says when
+    the tree must be ticked again.
     """
 
     __slots__ = (
         "named", "copy", "item", "navigator", "reach2", "visible", "object_xy", "agent_xy",
-        "unreachable", "targets",
+        "unreachable", "targets", "may_park",
     )  # fmt: skip
+    can_park = True
+
+    def setup(self) -> None:
+        self.may_park = False
+        _ScenarioLeaf.setup(self)
 
     def fetch(self, context: TreeContext) -> None:
         if context.navigator is None:
@@ -245,6 +255,8 @@ class MoveTo(_ScenarioLeaf, ActionNode):
         if dx * dx + dy * dy <= self.reach2:
             return SUCCESS
         self.navigator.request(copy, index)
+        if self.may_park:
+            self.tree.park(self.navigator)
         return RUNNING
 
     def halt(self) -> None:

@@ -30,7 +30,8 @@ import numpy.typing as npt
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError
 from mdrlbt.sim.contact_gate import ContactGate
 from mdrlbt.sim.copy_view import CopyView
-from mdrlbt.sim.episode_seeds import MOTION, PLACEMENT, CopyStreams, episode_rng
+from mdrlbt.sim.episode_seeds import MOTION, CopyStreams, episode_rng
+from mdrlbt.sim.episode_starts import EpisodeStarts
 from mdrlbt.sim.motion import Movers
 from mdrlbt.sim.observations import (
     NO_TARGET,
@@ -39,7 +40,7 @@ from mdrlbt.sim.observations import (
     self_observation,
     unknown_groups,
 )
-from mdrlbt.sim.placement import Footprints, PlacementError, Region, place
+from mdrlbt.sim.placement import Footprints, PlacementError, Region
 from mdrlbt.sim.rays import RayFan
 from mdrlbt.sim.scenario_catalog import SCENARIOS_DIR as SCENARIOS_DIR
 from mdrlbt.sim.scenario_catalog import WAYPOINT_SIZE, task_path
@@ -120,6 +121,9 @@ class World:
             wall_clearance=placement.wall_clearance,
             min_agent_distance=placement.min_agent_distance,
             max_tries=placement.max_tries,
+        )
+        self._starts = EpisodeStarts(
+            self._footprints, scene.walls, self._region, rules.presence, block=n_envs
         )
         self.scale = float(np.max(np.abs([*placement.x, *placement.y])))
         self._object_z = scene.object_home[:, 2]
@@ -202,17 +206,16 @@ class World:
         episodes = self.next_episode + np.arange(len(rows))
         self.next_episode += len(rows)
         self.episode[rows] = episodes
-        draws = [episode_rng(self.seed, int(e), PLACEMENT) for e in episodes]
-        positions = place(draws, self._footprints, self.scene.walls, self._region)
-        objects = len(rules.object_names)
-        present = np.array([draw.random(objects) for draw in draws]) < rules.presence
+        starts = self._starts.take(self.seed, episodes.tolist())
+        positions = np.stack([start.positions for start in starts])
+        present = np.stack([start.present for start in starts])
         state.present[rows] = present
         state.visible[rows] = present
         state.object_xy[rows] = positions[:, 1:]
         state.required[rows] = required_tasks(rules, present)
         self.agent_xy[rows] = positions[:, 0]
-        self.agent_yaw[rows] = [draw.uniform(-np.pi, np.pi) for draw in draws]
-        self.movers.reset(rows, draws)
+        self.agent_yaw[rows] = [start.yaw for start in starts]
+        self.movers.reset(rows, [start.draws for start in starts])
         if self.movers.any:
             motion = [episode_rng(self.seed, int(e), MOTION) for e in episodes]
             self._motion_noise.restart(rows.tolist(), motion)
