@@ -313,8 +313,11 @@ class Brain:
         transitions.add_reward(slot, bonus)
         self._earned(slot, bonus)
         one = np.array([slot], dtype=np.int64)
-        next_obs, next_mask = self._last_observation(one, terminated)
-        self.close(one, next_obs, next_mask, terminated=terminated, truncated=not terminated)
+        if self.learning:
+            next_obs, next_mask = self._last_observation(one, terminated)
+            self.close(one, next_obs, next_mask, terminated=terminated, truncated=not terminated)
+        else:  # nothing learns from the transition: observing the world for it is wasted
+            transitions.close(one)
         transitions.end_option(slot)
         self._ended(slot)
 
