@@ -84,10 +84,6 @@ class Tree:
         would change anything (see the module docstring)."""
         self.waker = waker
 
-    def _take_wake_up(self) -> bool:
-        woken, self.woken = self.woken, False
-        return woken
-
     def _finish(self, status: Status) -> Status:
         if status is SUCCESS or status is FAILURE:
             self.root.status = IDLE
@@ -101,13 +97,17 @@ class Tree:
     def tick_once(self) -> Status:
         """Tick the root, and again at once while it is RUNNING after a node asked for a
         wake-up (BT.CPP's ``tickOnce``)."""
+        # written out (no helper calls): every copy's tree runs this on every control step
         root = self.root
         self.waker = None
         status = root.execute_tick()
-        while status is RUNNING and self._take_wake_up():
+        while status is RUNNING and self.woken:
+            self.woken = False
             self.waker = None
             status = root.execute_tick()
-        return self._finish(status)
+        if status is SUCCESS or status is FAILURE:
+            root.status = IDLE
+        return status
 
     def tick_while_running(self, max_ticks: int) -> Status:
         """:meth:`tick_once` until the root is not RUNNING or ``max_ticks`` ticks were made
