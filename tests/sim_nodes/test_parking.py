@@ -18,6 +18,7 @@ from mdrlbt.evaluation import prepare as prepare_eval
 from mdrlbt.evaluation.evaluate import record
 from mdrlbt.run.prepare import prepare
 from mdrlbt.sim.world import World
+from mdrlbt.testing import small_tree
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -128,25 +129,12 @@ def test_parking_changes_no_evaluation(tree: str) -> None:
     assert pickle.dumps(parked_recording) == pickle.dumps(ticked_recording)
 
 
-LEARN_THEN_MOVE = """\
-mdrlbt: 1
-scenario: fire_rescue_1
-brains:
-  navigator:
-    algorithm: ppo
-    observations: [target, self]
-    actions: move4
-    hyperparameters: {batch_size: 32, buffer_size: 96, num_epoch: 2}
-    network_settings: {hidden_units: 16, num_layers: 1}
-root:
-  Sequence:
-    children:
-      - ForceSuccess:
-          child:
-            Learn: {brain: navigator, goal: reach, target: victim, max_steps: 12}
-      - MoveTo: {object: fire}
-      - Learn: {brain: navigator, goal: reach, target: criminal, max_steps: 12}
-"""
+FETCH = "Learn: {brain: navigator, goal: reach, target: victim, max_steps: 12}\n"
+LEARN_THEN_MOVE = small_tree(max_steps=12).replace(
+    f"      - {FETCH}",
+    f"      - ForceSuccess:\n          child:\n            {FETCH}      - MoveTo: {{object: fire}}\n",
+)
+"""A Learn node that gives up after 12 decisions, then a MoveTo, then another Learn node."""
 
 
 def test_parking_changes_no_training(tmp_path: Path) -> None:
