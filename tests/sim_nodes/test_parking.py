@@ -132,7 +132,8 @@ def test_parking_changes_no_evaluation(tree: str) -> None:
 FETCH = "Learn: {brain: navigator, goal: reach, target: victim, max_steps: 12}\n"
 LEARN_THEN_MOVE = small_tree(max_steps=12).replace(
     f"      - {FETCH}",
-    f"      - ForceSuccess:\n          child:\n            {FETCH}      - MoveTo: {{object: fire}}\n",
+    f"      - ForceSuccess:\n          child:\n            {FETCH}"
+    "      - MoveTo: {object: fire}\n",
 )
 """A Learn node that gives up after 12 decisions, then a MoveTo, then another Learn node."""
 
