@@ -15,7 +15,9 @@ Every side uses a ``World`` of N copies of fire_rescue_1:
   the trained tree halted).
 
 Rounds alternate between the sides; the medians of env-decisions per second are printed
-with the ratios and the load average. The machine is shared: run it a few times.
+with the load average, and each eval side's ratio to its floor as the median over rounds of
+the ratio to the floor measured just before it (the machine's speed drifts between rounds
+by more than the sides differ). The machine is shared: run it a few times.
 
 Run: ``python bench/bench_eval.py [--envs N] [--steps S] [--rounds R] [--run RUN]``.
 """
@@ -79,21 +81,26 @@ def main() -> None:
         rounds["bt"].append(eval_round(eval_run, args.steps))
         rounds["trained"].append(eval_round(trained_run, args.steps))
     floor, rays, bt, trained = (statistics.median(rounds[side]) for side in rounds)
+    # each round's ratio to the floor measured just before it: the machine's speed drifts
+    # between rounds by more than the sides differ
+    bt_ratios = [b / f for b, f in zip(rounds["bt"], rounds["floor"], strict=True)]
+    trained_ratios = [t / r for t, r in zip(rounds["trained"], rounds["rays"], strict=True)]
+    name = f"{Path(args.run).parent.name}/{Path(args.run).name}"
     print(f"envs {args.envs}, {args.steps} decisions per round, {args.rounds} rounds (medians)")
     load_after = os.getloadavg()[0]
     print(f"load average (1 min)       : {load_before:12.2f} before, {load_after:.2f} after")
     print(f"physics floor, contacts on : {floor:12,.0f} env-decisions/s")
     print(f"the floor with rays        : {rays:12,.0f} env-decisions/s")
-    print(
-        f"eval exp1_bt               : {bt:12,.0f} env-decisions/s ({bt / floor:.1%} of the floor)"
-    )
-    print(
-        f"eval {Path(args.run).parent.name + '/' + Path(args.run).name:22}: {trained:12,.0f} "
-        f"env-decisions/s ({trained / rays:.1%} of the floor with rays)"
-    )
-    for side in ("bt", "trained"):
-        spread = (max(rounds[side]) - min(rounds[side])) / statistics.median(rounds[side])
-        print(f"spread of {side:7} rounds     : {spread:12.0%} of the median")
+    print(f"eval exp1_bt               : {bt:12,.0f} env-decisions/s")
+    print(f"eval {name:22}: {trained:12,.0f} env-decisions/s")
+    for label, ratios in (
+        ("exp1_bt / floor", bt_ratios),
+        (f"{name} / floor with rays", trained_ratios),
+    ):
+        print(
+            f"{label:38}: {statistics.median(ratios):6.1%} "
+            f"(rounds {min(ratios):.1%} to {max(ratios):.1%})"
+        )
 
 
 if __name__ == "__main__":
