@@ -186,6 +186,7 @@ class EpisodeRecorder:
                 self.copies[copy] = _CopyRecord(episode, tree, self.brains)
                 if not self.nodes:
                     self.nodes = tree_nodes(tree, self.registry)
+        self._cast_recorded()
         if self.copies:
             totals = self.signal_totals()
             for copy in copies.tolist():
@@ -233,10 +234,17 @@ class EpisodeRecorder:
             record = self.copies.pop(copy, None)
             if record is not None:
                 self._finish(copy, record)
+        self._cast_recorded()
         if not self.copies and len(self.finished) >= self.count:
             self.done = True
             for brain in self.brains:
                 brain.watch = None
+
+    def _cast_recorded(self) -> None:
+        """Have the recorded copies' fans cast whenever any copy's is: their rows then show
+        each step's pose, whichever copies decide in it."""
+        if self.rays_seen:
+            self.world.rays.always = np.fromiter(sorted(self.copies), dtype=np.intp)
 
     # -- the brains' calls --------------------------------------------------------------
     def answered(

@@ -7,8 +7,8 @@
 - Goals: ``reach`` an object (the task that reaches it), ``task`` by name, ``hold`` an item
   (pick it up), or ``complete`` (every required task of the episode: the flat baseline's
   goal). They read the world's episode state at their copy's row.
-- Observers gather rows of ``World.observe(groups)``, computed once per world change for all
-  copies (one ray cast for every copy), not once per request.
+- Observers gather rows of ``World.observe(groups)``, computed once per world change, not
+  once per request; the ray fan only of the copies that ask (one ``Batch.ray`` call).
 - ``ScenarioRewards``: the task file's reward scale as defaults of ``Learn`` reward constants.
 - ``action_space``: a brain's ``actions:`` as its learner's ``ActionSpace``
   (the table of spaces is ``sim.scenario_catalog.ACTION_SPACES``).
@@ -160,7 +160,9 @@ class ScenarioRewards:
 
 
 class GroupsObserver:
-    """Rows of ``World.observe(groups)``, recomputed for all copies when the world changed."""
+    """Rows of ``World.observe(groups)``, computed once per world change. The groups other
+    than ``rays`` are computed for every copy at the first request after a change; the ray
+    fan of a copy is cast when that copy first asks (a copy holding its decision does not)."""
 
     def __init__(self, sim: SimWorld, groups: tuple[str, ...]) -> None:
         self.sim = sim
@@ -168,13 +170,28 @@ class GroupsObserver:
         self.size = sim.observation_size(list(groups))
         self._seen = -1
         self._rows = np.zeros((sim.n_envs, self.size), dtype=np.float32)
+        self._rays: tuple[int, int] | None = None
+        """The columns of ``rays`` in a row, if observed."""
+        if "rays" in groups:
+            start = sim.observation_size(list(groups[: groups.index("rays")]))
+            self._rays = (start, start + sim.observation_size(["rays"]))
+        self._cast = np.zeros(sim.n_envs, dtype=bool)
+        """Copies whose fan was cast since the world last changed."""
 
     def gather(self, copies: np.ndarray, out: np.ndarray) -> None:
         version = self.sim.version[0]
         if self._seen != version:
             if self.groups:
-                self._rows[:] = self.sim.world.observe(self.groups)
+                self._rows[:] = self.sim.world.observe(self.groups, copies)
             self._seen = version
+            self._cast[:] = False
+            self._cast[copies] = True
+        elif self._rays is not None:
+            missing = copies[~self._cast[copies]]
+            if len(missing):
+                start, stop = self._rays
+                self._rows[missing, start:stop] = self.sim.world.observe_rays(missing)[missing]
+                self._cast[missing] = True
         np.take(self._rows, copies, axis=0, out=out)
 
 

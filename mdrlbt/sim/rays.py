@@ -48,7 +48,11 @@ def encode_hits(
 
 
 class RayFan:
-    """Casts every copy's fan in one call; buffers are allocated once."""
+    """Casts the fans of every copy, or of some, in one call; buffers are allocated once.
+
+    ``dist``, ``geom`` and ``encoded`` hold each copy's last cast. ``always`` are copies
+    cast whenever any are (a recorder's): their rows then show the latest pose, as when
+    every copy is cast."""
 
     def __init__(self, scene: Scene, spec: RaySpec, n_envs: int) -> None:
         self.scene = scene
@@ -64,23 +68,64 @@ class RayFan:
         self.encoded = np.zeros((n_envs, self.width), dtype=np.float32)
         self.dist = np.zeros((n_envs, self.count))
         self.geom = np.full((n_envs, self.count), -1, dtype=np.intp)
+        self.always = np.zeros(0, dtype=np.intp)
 
     def cast(
-        self, batch: mujoco.batch.Batch, xy: npt.NDArray[np.float64], yaw: npt.NDArray[np.float64]
+        self,
+        batch: mujoco.batch.Batch,
+        xy: npt.NDArray[np.float64],
+        yaw: npt.NDArray[np.float64],
+        rows: npt.NDArray[np.intp] | None = None,
     ) -> npt.NDArray[np.float32]:
-        """Cast from each copy's agent at ``xy`` (n, 2) facing ``yaw`` (n,); encoded (n, W)."""
-        self._origins[..., :2] = xy[:, None, :]
-        np.add(yaw[:, None], self.offsets, out=self._angles)
-        np.cos(self._angles, out=self._directions[..., 0])
-        np.sin(self._angles, out=self._directions[..., 1])
+        """Cast from each copy's agent at ``xy`` (n, 2) facing ``yaw`` (n,), or only from
+        those of ``rows`` (and ``always``); every copy's encoding (n, W), the rows not cast
+        as they were last cast."""
+        if rows is None:
+            self._cast(batch, xy, yaw, self._origins, self._directions, self._angles, None)
+            return encode_hits(
+                self.dist, self.geom, self.scene.geom_ray_tag, self.spec.length,
+                self.tag_count, self.encoded,
+            )  # fmt: skip
+        rows = np.union1d(rows, self.always)  # sorted and unique, as Batch.ray wants
+        count = len(rows)
+        origins = np.zeros((count, self.count, 3))
+        origins[..., 2] = self.spec.height
+        directions = np.zeros((count, self.count, 3))
+        angles = np.zeros((count, self.count))
+        self._cast(batch, xy[rows], yaw[rows], origins, directions, angles, rows)
+        encoded = np.zeros((count, self.width), dtype=np.float32)
+        self.encoded[rows] = encode_hits(
+            self.dist[rows], self.geom[rows], self.scene.geom_ray_tag, self.spec.length,
+            self.tag_count, encoded,
+        )  # fmt: skip
+        return self.encoded
+
+    def _cast(
+        self,
+        batch: mujoco.batch.Batch,
+        xy: npt.NDArray[np.float64],
+        yaw: npt.NDArray[np.float64],
+        origins: npt.NDArray[np.float64],
+        directions: npt.NDArray[np.float64],
+        angles: npt.NDArray[np.float64],
+        rows: npt.NDArray[np.intp] | None,
+    ) -> None:
+        # the same element-wise passes on contiguous arrays for all copies or some: a row's
+        # rays come out the same either way
+        origins[..., :2] = xy[:, None, :]
+        np.add(yaw[:, None], self.offsets, out=angles)
+        np.cos(angles, out=directions[..., 0])
+        np.sin(angles, out=directions[..., 1])
         dist, geom = batch.ray(
-            self._origins,
-            self._directions,
+            origins,
+            directions,
             geomgroup=RAY_GROUPS,
             bodyexclude=self.scene.agent_body,
+            ids=rows,
         )
-        self.dist[:] = dist
-        self.geom[:] = geom
-        return encode_hits(
-            dist, geom, self.scene.geom_ray_tag, self.spec.length, self.tag_count, self.encoded
-        )
+        if rows is None:
+            self.dist[:] = dist
+            self.geom[:] = geom
+        else:
+            self.dist[rows] = dist
+            self.geom[rows] = geom

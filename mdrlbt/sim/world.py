@@ -287,14 +287,18 @@ class World:
         return score(self.config, self.rules, self.state)
 
     # ---- observations
-    def observe_rays(self) -> npt.NDArray[np.float32]:
-        """The ray encoding of every copy, (N, R * (tags + 2)), from one ``Batch.ray`` call."""
-        return self.rays.cast(self.batch, self.agent_xy, self.agent_yaw)
+    def observe_rays(self, rows: npt.NDArray[np.intp] | None = None) -> npt.NDArray[np.float32]:
+        """The ray encoding of every copy, (N, R * (tags + 2)), from one ``Batch.ray`` call;
+        with ``rows`` only those copies' fans are cast now (``RayFan.cast``)."""
+        return self.rays.cast(self.batch, self.agent_xy, self.agent_yaw, rows)
 
-    def observe_group(self, name: str) -> npt.NDArray[np.float32]:
-        """One observation group for every copy, (N, size); see ``observations``."""
+    def observe_group(
+        self, name: str, rows: npt.NDArray[np.intp] | None = None
+    ) -> npt.NDArray[np.float32]:
+        """One observation group for every copy, (N, size); see ``observations``. With
+        ``rows``, only those rows are sure to be current (rays are cast for them alone)."""
         if name == "rays":
-            return self.observe_rays()
+            return self.observe_rays(rows)
         np.cos(self.agent_yaw, out=self._cos)
         np.sin(self.agent_yaw, out=self._sin)
         out = self._groups[name]
@@ -328,8 +332,11 @@ class World:
             return out
         raise KeyError(f"unknown observation group {name!r}; valid: {', '.join(self.sizes)}")
 
-    def observe(self, groups: Sequence[str]) -> npt.NDArray[np.float32]:
-        """The named groups of every copy, concatenated in order, (N, sum of sizes)."""
+    def observe(
+        self, groups: Sequence[str], rows: npt.NDArray[np.intp] | None = None
+    ) -> npt.NDArray[np.float32]:
+        """The named groups of every copy, concatenated in order, (N, sum of sizes); with
+        ``rows``, only those rows are sure to be current."""
         key = tuple(groups)
         out = self._flat.get(key)
         if out is None:
@@ -341,6 +348,6 @@ class World:
         start = 0
         for name in key:
             size = self.sizes[name]
-            out[:, start : start + size] = self.observe_group(name)
+            out[:, start : start + size] = self.observe_group(name, rows)
             start += size
         return out

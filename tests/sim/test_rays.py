@@ -82,3 +82,23 @@ def test_hits_beyond_the_ray_length_are_misses() -> None:
 def test_ray_angles_run_from_right_to_left_as_ml_agents() -> None:
     spec = RaySpec(rays_per_direction=2, max_ray_degrees=60.0, detectable_tags=["wall"])
     assert np.rad2deg(ray_offsets(spec)).tolist() == pytest.approx([-60, -30, 0, 30, 60])
+
+
+def test_casting_some_fans_gives_their_rows_of_a_full_cast_and_keeps_the_others() -> None:
+    world = World("fire_rescue_3", n_envs=16, seed=4)
+    for action in np.random.default_rng(1).integers(0, 4, size=(20, 16)):
+        world.set_actions(action)
+        world.step()
+    before = world.observe_rays().copy()  # every copy, at this pose
+    for action in np.random.default_rng(2).integers(0, 4, size=(5, 16)):
+        world.set_actions(action)
+        world.step()
+    rows = np.array([11, 2, 7, 2])  # in any order, repeated: cast once each, sorted
+    world.rays.always = np.array([5])
+    some = world.observe_rays(rows).copy()
+    cast = [2, 5, 7, 11]
+    world.rays.always = np.zeros(0, dtype=np.intp)
+    np.testing.assert_array_equal(some[cast], world.observe_rays()[cast])  # at the same poses
+    kept = np.setdiff1d(np.arange(16), cast)
+    np.testing.assert_array_equal(some[kept], before[kept])
+    assert not np.array_equal(some[cast], before[cast])  # the cast rows did move
