@@ -80,13 +80,14 @@ class RayFan:
         """Cast from each copy's agent at ``xy`` (n, 2) facing ``yaw`` (n,), or only from
         those of ``rows`` (and ``always``); every copy's encoding (n, W), the rows not cast
         as they were last cast."""
-        if rows is None:
+        if rows is not None:
+            rows = np.union1d(rows, self.always)  # sorted and unique, as Batch.ray wants
+        if rows is None or len(rows) == len(self.dist):
             self._cast(batch, xy, yaw, self._origins, self._directions, self._angles, None)
             return encode_hits(
                 self.dist, self.geom, self.scene.geom_ray_tag, self.spec.length,
                 self.tag_count, self.encoded,
             )  # fmt: skip
-        rows = np.union1d(rows, self.always)  # sorted and unique, as Batch.ray wants
         count = len(rows)
         origins = np.zeros((count, self.count, 3))
         origins[..., 2] = self.spec.height
