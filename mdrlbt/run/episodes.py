@@ -55,7 +55,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
@@ -75,6 +75,7 @@ class DecisionSource(Protocol):
     def answer(self) -> None: ...
 
 
+@runtime_checkable
 class Waker(DecisionSource, Protocol):
     """A decision source whose requesting leaves park their trees (``Tree.park``)."""
 
@@ -193,11 +194,7 @@ class EpisodeLoop:
         self.learning = learning
         """Route the per-step rewards to the brains (off when evaluating: nothing learns)."""
         self.max_rounds = max_rounds
-        self.wakers: list[Waker] = [
-            a  # type: ignore[misc]
-            for a in self.answerers
-            if callable(getattr(a, "wake", None))
-        ]
+        self.wakers = [answerer for answerer in self.answerers if isinstance(answerer, Waker)]
         """The answerers that parked trees wait on; cleared, every tree is ticked on every
         step (the same results, more slowly)."""
         n = world.n_envs

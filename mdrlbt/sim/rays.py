@@ -69,6 +69,8 @@ class RayFan:
         self.dist = np.zeros((n_envs, self.count))
         self.geom = np.full((n_envs, self.count), -1, dtype=np.intp)
         self.always = np.zeros(0, dtype=np.intp)
+        self._encoding = np.zeros_like(self.encoded)
+        """Scratch rows for the encoding of some copies' fans."""
 
     def cast(
         self,
@@ -82,23 +84,17 @@ class RayFan:
         as they were last cast."""
         if rows is not None:
             rows = np.union1d(rows, self.always)  # sorted and unique, as Batch.ray wants
-        if rows is None or len(rows) == len(self.dist):
-            self._cast(batch, xy, yaw, self._origins, self._directions, self._angles, None)
-            return encode_hits(
-                self.dist, self.geom, self.scene.geom_ray_tag, self.spec.length,
-                self.tag_count, self.encoded,
-            )  # fmt: skip
-        count = len(rows)
-        origins = np.zeros((count, self.count, 3))
-        origins[..., 2] = self.spec.height
-        directions = np.zeros((count, self.count, 3))
-        angles = np.zeros((count, self.count))
-        self._cast(batch, xy[rows], yaw[rows], origins, directions, angles, rows)
-        encoded = np.zeros((count, self.width), dtype=np.float32)
+            if len(rows) == len(self.dist):
+                rows = None
+        tags, length = self.scene.geom_ray_tag, self.spec.length
+        if rows is None:
+            self._cast(batch, xy, yaw, None)
+            return encode_hits(self.dist, self.geom, tags, length, self.tag_count, self.encoded)
+        self._cast(batch, xy[rows], yaw[rows], rows)
+        scratch = self._encoding[: len(rows)]
         self.encoded[rows] = encode_hits(
-            self.dist[rows], self.geom[rows], self.scene.geom_ray_tag, self.spec.length,
-            self.tag_count, encoded,
-        )  # fmt: skip
+            self.dist[rows], self.geom[rows], tags, length, self.tag_count, scratch
+        )
         return self.encoded
 
     def _cast(
@@ -106,13 +102,15 @@ class RayFan:
         batch: mujoco.batch.Batch,
         xy: npt.NDArray[np.float64],
         yaw: npt.NDArray[np.float64],
-        origins: npt.NDArray[np.float64],
-        directions: npt.NDArray[np.float64],
-        angles: npt.NDArray[np.float64],
         rows: npt.NDArray[np.intp] | None,
     ) -> None:
-        # the same element-wise passes on contiguous arrays for all copies or some: a row's
-        # rays come out the same either way
+        """Cast the fans of the agents at ``xy``, ``yaw``: those of ``rows``, or of every copy.
+        The first ``len(xy)`` rows of the buffers hold them: the same element-wise passes
+        on contiguous arrays either way, so a copy's rays come out the same."""
+        count = len(xy)
+        origins, directions, angles = (
+            self._origins[:count], self._directions[:count], self._angles[:count],
+        )  # fmt: skip
         origins[..., :2] = xy[:, None, :]
         np.add(yaw[:, None], self.offsets, out=angles)
         np.cos(angles, out=directions[..., 0])
