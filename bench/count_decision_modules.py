@@ -1,12 +1,16 @@
 """How many mdrlbt modules one decision passes through, from ``Learn.tick`` to the world's
 step and back.
 
-    python bench/count_decision_modules.py [TREE] [--returns]   # default trees/exp1_bt_ppo.yaml
+    python bench/count_decision_modules.py [TREE] [--returns] [--ticked]
+    # default trees/exp1_bt_ppo.yaml
 
 The tree is prepared for training in one copy (so no other copy's tick interleaves) and run
 for ``WARM_UP`` control steps, until its brains are past their first decisions; then one
-more control step is taken under ``sys.setprofile``. Counting starts when ``Learn.tick`` is
-entered and ends with the control step. A module is *entered* when a function of it is
+more control step is taken under ``sys.setprofile`` (the next one whose decision is new,
+not held). Counting starts when ``Learn.tick`` is
+entered, or where a parked Learn's request is renewed (``ParkedSlots.wake``: its tree is not
+ticked; ``--ticked`` clears the loop's wakers so that it is), and ends with the control
+step. A module is *entered* when a function of it is
 called; with ``--returns`` also when a call returns into it (the loop that called the brain,
 the tree that ticked the node). "Crossings" count the calls (and returns) from one module
 into another. Two counts:
@@ -37,7 +41,11 @@ import mdrlbt  # noqa: E402
 PACKAGE = Path(mdrlbt.__file__).resolve().parent
 ROOT = Path(__file__).resolve().parents[1]
 WARM_UP = 60
+STARTS = {("mdrlbt.learning.action_node", "tick"), ("mdrlbt.learning.parking", "wake")}
+"""Where a decision starts: a Learn node's tick, or the renewal of a parked Learn's request."""
 WORLD = ("mdrlbt.sim.world",)
+ACTION_REPEAT = 3
+"""The tree's ``action_repeat``: one step in three decides anew, the others hold."""
 LEARNERS = ("mdrlbt.rl.ppo", "mdrlbt.rl.sac", "mdrlbt.rl.sac_discrete")
 
 
@@ -52,12 +60,16 @@ def module_of(filename: str) -> str | None:
     return ".".join(["mdrlbt", *parts])
 
 
-def control_step(tree: Path) -> Callable[[], Any]:
-    """One training control step of ``tree`` in one copy."""
+def control_step(tree: Path, ticked: bool) -> Callable[[], Any]:
+    """One training control step of ``tree`` in one copy; with ``ticked``, its tree is
+    ticked on every step (no parking)."""
     try:
         from mdrlbt.run.prepare import prepare
 
-        return prepare(tree, 1, 3).loop.step
+        loop = prepare(tree, 1, 3).loop
+        if ticked:
+            loop.wakers.clear()
+        return loop.step
     except ImportError:  # the layout before the run path (training.setup)
         from mdrlbt.training.setup import prepare as old_prepare  # type: ignore[import-not-found]
         from mdrlbt.training.setup import start_session  # type: ignore[import-not-found]
@@ -67,12 +79,12 @@ def control_step(tree: Path) -> Callable[[], Any]:
 
 def count(
     step: Callable[[], Any], leaves: tuple[str, ...], returns: bool = False
-) -> tuple[list[str], int]:
-    """The modules of one decision in the order first met, and how many times the decision
-    crossed from one module into another (calls and returns)."""
+) -> tuple[list[str], int, str]:
+    """The modules of one decision in the order first met, how many times the decision
+    crossed from one module into another (calls and returns), and where it started."""
     met: list[str] = []
     crossings = [0]
-    state: dict[str, Any] = {"on": False, "leaf": None}
+    state: dict[str, Any] = {"on": False, "leaf": None, "start": "nowhere"}
 
     def meet(module: str | None, other: str | None) -> None:
         if module is None:
@@ -95,8 +107,9 @@ def count(
             return
         module = module_of(frame.f_code.co_filename)
         if not state["on"]:
-            if event == "call" and module == "mdrlbt.learning.action_node":
-                state["on"] = frame.f_code.co_name == "tick"
+            if event == "call" and (module, frame.f_code.co_name) in STARTS:
+                state["on"] = True
+                state["start"] = f"{module}:{frame.f_code.co_qualname}"
             if not state["on"]:
                 return
         caller = frame.f_back
@@ -113,22 +126,24 @@ def count(
         step()
     finally:
         sys.setprofile(None)
-    return met, crossings[0]
+    return met, crossings[0], state["start"]
 
 
 def main() -> None:
-    args = [arg for arg in sys.argv[1:] if arg != "--returns"]
-    returns = "--returns" in sys.argv[1:]
+    flags = ("--returns", "--ticked")
+    args = [arg for arg in sys.argv[1:] if arg not in flags]
+    returns, ticked = (flag in sys.argv[1:] for flag in flags)
     tree = Path(args[0]) if args else ROOT / "trees" / "exp1_bt_ppo.yaml"
-    step = control_step(tree)
+    step = control_step(tree, ticked)
     for _ in range(WARM_UP):
         if step() is not None:
             raise SystemExit("an episode ended during the warm-up; choose another WARM_UP")
     for label, leaves in (("every module", WORLD), ("the run path", WORLD + LEARNERS)):
-        if label == "the run path":
-            step()  # a fresh decision for the second count
-        met, crossings = count(step, leaves, returns)
-        print(f"{label}: {len(met)} modules, {crossings} crossings between modules")
+        for _ in range(ACTION_REPEAT):  # the next step whose decision is new (not held)
+            met, crossings, start = count(step, leaves, returns)
+            if any(module in met for module in LEARNERS):
+                break
+        print(f"{label}: {len(met)} modules, {crossings} crossings between modules, from {start}")
         for module in met:
             print(f"    {module}")
 

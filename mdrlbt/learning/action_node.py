@@ -38,6 +38,7 @@ from mdrlbt.learning.attachment import (
 )
 from mdrlbt.learning.brains import ActionBrain, RequestQueue
 from mdrlbt.learning.node_types import REWARD_PORTS
+from mdrlbt.learning.parking import ParkedSlots
 from mdrlbt.learning.transitions import StepRewards
 from mdrlbt.rl.config import NodeRewards
 
@@ -89,8 +90,13 @@ class LearnSettings:
 
 
 class Learn(LearningNode, ActionNode):
-    __slots__ = ("settings", "brain_ref", "requests", "slot", "goal_ref", "decisions")
+    """While it keeps RUNNING, its tick only counts a decision and asks its brain for one,
+    so a Learn under nodes that pass RUNNING up parks its tree on its brain's
+    ``ParkedSlots`` (``learning.parking``), which says when the tree must be ticked again."""
+
+    __slots__ = ("settings", "brain_ref", "requests", "slot", "goal_ref", "may_park", "parking")
     learns_actions = True
+    can_park = True
 
     def setup(self) -> None:
         self.settings = LearnSettings.from_ports(self)
@@ -98,7 +104,8 @@ class Learn(LearningNode, ActionNode):
         self.requests: RequestQueue | None = None
         self.goal_ref: Goal | None = None
         self.slot = -1
-        self.decisions = 0
+        self.may_park = False
+        self.parking: ParkedSlots | None = None
 
     def attach(self, learning: CopyLearning) -> None:
         brain = learning.runtime.brain(self.settings.brain, self)
@@ -113,8 +120,11 @@ class Learn(LearningNode, ActionNode):
         )
         observer = runtime.observer(brain, self)
         self.brain_ref = brain
-        self.slot = brain.add_slot(learning.index, observer, settings.step_rewards())
-        self.goal_ref = learning.runtime.goal(settings.goal, settings.target, learning.index)
+        self.goal_ref = goal = runtime.goal(settings.goal, settings.target, learning.index)
+        row = goal.row if runtime.goals_settled is not None else -1
+        self.slot = brain.add_slot(
+            learning.index, observer, settings.step_rewards(), row, settings.max_steps
+        )
 
     def tick(self) -> Status:
         brain, goal, slot = self.brain_ref, self.goal_ref, self.slot
@@ -123,8 +133,9 @@ class Learn(LearningNode, ActionNode):
         requests = self.requests
         if requests is None:  # the brain's queue exists once its learner is built
             requests = self.requests = brain.requests
+            self.parking = brain.parking if self.may_park else None
         if self.status is not RUNNING:  # a new option episode
-            self.decisions = 0
+            requests.decisions[slot] = 0
             goal.start()
         if goal.reached():
             brain.end(slot, terminated=True, bonus=self.settings.success_reward)
@@ -134,11 +145,15 @@ class Learn(LearningNode, ActionNode):
             return FAILURE
         if requests.asked_at[slot] != requests.tick:  # the first tick of this control step
             limit = self.settings.max_steps
-            if limit and self.decisions >= limit:
+            if limit and requests.decisions[slot] >= limit:
                 brain.end(slot, terminated=False)
                 return FAILURE
-            self.decisions += 1
+            requests.decisions[slot] += 1
         requests.add(slot)
+        parking = self.parking
+        if parking is not None:  # its next ticks only ask again: ParkedSlots.wake does that
+            parking.park(brain.slot_copy[slot], slot)
+            self.tree.park(parking)
         return RUNNING
 
     def halt(self) -> None:

@@ -20,6 +20,7 @@ from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory
 from mdrlbt.learning.brains import ActionBrain, Brain
 from mdrlbt.learning.observers import Observer
 from mdrlbt.learning.option_brain import OptionBrain
+from mdrlbt.learning.parking import GoalsSettled
 from mdrlbt.learning.transitions import RewardLedger
 
 if TYPE_CHECKING:
@@ -29,7 +30,10 @@ if TYPE_CHECKING:
 
 class Goal(Protocol):
     """A learning action node's goal in one copy: ``start`` when its option begins (e.g. aim
-    the copy's ``target`` observation at the goal object), then checked on every tick."""
+    the copy's ``target`` observation at the goal object), then checked on every tick.
+    ``row`` is its row in the runtime's ``goals_settled``, which checks many goals at once."""
+
+    row: int
 
     def start(self) -> None: ...
 
@@ -62,6 +66,9 @@ class LearningRuntime:
     goal: GoalFactory
     observer: ObserverFactory
     reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS
+    goals_settled: GoalsSettled | None = None
+    """Which of the goals ``goal`` made (by ``Goal.row``) are reached or impossible, all at
+    once; None: waiting learning nodes do not park their trees (``learning.parking``)."""
 
     @classmethod
     def of(
@@ -72,11 +79,12 @@ class LearningRuntime:
         goal: GoalFactory,
         observer: ObserverFactory,
         reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS,
+        goals_settled: GoalsSettled | None = None,
     ) -> LearningRuntime:
         """One brain per spec, sharing one ledger over ``n_envs`` copies."""
         ledger = RewardLedger(n_envs)
-        brains = {spec.name: make_brain(spec, ledger) for spec in specs}
-        return cls(brains, times, ledger, goal, observer, reward_defaults)
+        brains = {spec.name: make_brain(spec, ledger, goals_settled) for spec in specs}
+        return cls(brains, times, ledger, goal, observer, reward_defaults, goals_settled)
 
     def copy(self, index: int) -> CopyLearning:
         return CopyLearning(self, index)
@@ -147,10 +155,13 @@ def attach_tree(tree: Tree) -> int:
     return count
 
 
-def make_brain(spec: BrainSpec, ledger: RewardLedger) -> Brain:
+def make_brain(
+    spec: BrainSpec, ledger: RewardLedger, goals_settled: GoalsSettled | None = None
+) -> Brain:
     """The brain a spec describes: an ``ActionBrain`` or an ``OptionBrain``."""
-    kind = ActionBrain if spec.kind is BrainKind.ACTION else OptionBrain
-    return kind(spec, ledger)
+    if spec.kind is BrainKind.ACTION:
+        return ActionBrain(spec, ledger, goals_settled)
+    return OptionBrain(spec, ledger)
 
 
 def attach_brains(

@@ -29,6 +29,7 @@ import numpy as np
 
 from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory
 from mdrlbt.learning.observers import Observer
+from mdrlbt.learning.parking import GoalsSettled, ParkedSlots
 from mdrlbt.learning.transitions import (
     NO_STEP_REWARDS,
     OpenTransitions,
@@ -46,12 +47,21 @@ if TYPE_CHECKING:
 class RequestQueue:
     """A brain's decision requests of one control step; ``tick`` counts control steps and
     ``asked_at[slot]`` is the step a slot last asked in (nodes read it to count their
-    decisions)."""
+    decisions, in ``decisions[slot]``).
 
-    def __init__(self, slots: int, actions: int) -> None:
+    Requests are answered in the order asked, which in the first round of ticks is copy
+    order. The requests of parked nodes are renewed (``renew``) before any tree is ticked,
+    so once the woken trees have asked, ``in_copy_order`` puts the renewed rows back where
+    those nodes' ticks would have asked."""
+
+    def __init__(self, slots: int, actions: int, slot_copy: np.ndarray) -> None:
         self.tick = 0
         self.asked_at = np.full(slots, -1, dtype=np.int64)
+        self.decisions = np.zeros(slots, dtype=np.int64)
+        """Decisions each slot's node asked for in its current option (the node counts)."""
         self.count = 0
+        self._renewed = False
+        self._slot_copy = slot_copy
         self._slots = np.zeros(slots, dtype=np.int64)
         self._row = np.zeros(slots, dtype=np.int64)
         self._masks = np.ones((slots, actions), dtype=bool)
@@ -80,6 +90,35 @@ class RequestQueue:
             self._masks[index] = mask
         self._plan[index] = plan
 
+    def renew(self, slots: np.ndarray) -> None:
+        """Ask again, as their ticks would, for ``slots`` (of copies in increasing order, none
+        of which asked in this step): a decision each, counted in ``decisions``."""
+        start = self.count
+        end = self.count = start + len(slots)
+        self._slots[start:end] = slots
+        self._row[slots] = np.arange(start, end)
+        self._plan[start:end] = False
+        self.asked_at[slots] = self.tick
+        self._cancelled[slots] = False
+        self.decisions[slots] += 1
+        self._renewed = True
+
+    def in_copy_order(self) -> None:
+        """After the first round of ticks: the renewed requests join the others in copy
+        order (a stable sort, so that a tree's own requests keep their order)."""
+        if not self._renewed:
+            return
+        self._renewed = False
+        count = self.count
+        slots = self._slots[:count]
+        order = np.argsort(self._slot_copy[slots], kind="stable")
+        if (order[1:] > order[:-1]).all():
+            return
+        self._slots[:count] = slots[order]
+        self._masks[:count] = self._masks[:count][order]
+        self._plan[:count] = self._plan[:count][order]
+        self._row[self._slots[:count]] = np.arange(count)
+
     def cancel(self, slot: int) -> None:
         if self.asked_at[slot] == self.tick:
             self._cancelled[slot] = True
@@ -98,6 +137,7 @@ class RequestQueue:
         next child ends at once)."""
         count = self.count
         self.count = 0
+        self._renewed = False
         if count == 0:
             return None
         slots = self._slots[:count]
@@ -136,6 +176,8 @@ class Brain:
     """Whether a slot answered in a control step may not ask again in it."""
     observes_masks: ClassVar[bool]
     """Whether requests bring masks of the allowed actions, seen as part of the observation."""
+    parking: ParkedSlots | None = None
+    """Where its waiting nodes park their trees; None: they do not park."""
 
     def __init__(self, spec: BrainSpec, ledger: RewardLedger) -> None:
         self.name = spec.name
@@ -186,7 +228,7 @@ class Brain:
         self.learner = make_learner(self.obs_size, self.space, slots)
         self.slot_copy = np.asarray(self._copies, dtype=np.int64).reshape(-1)
         self.slot_observer = np.asarray(self._observer_ids, dtype=np.int64).reshape(-1)
-        self.requests = RequestQueue(slots, self.space.size)
+        self.requests = RequestQueue(slots, self.space.size, self.slot_copy)
         self.transitions = OpenTransitions(
             slots, self.obs_size, self.space, self.slot_copy, self._step_rewards
         )
@@ -381,22 +423,41 @@ class ActionBrain(Brain):
     once_per_step = True
     observes_masks = False
 
-    def __init__(self, spec: BrainSpec, ledger: RewardLedger) -> None:
+    def __init__(
+        self, spec: BrainSpec, ledger: RewardLedger, goals_settled: GoalsSettled | None = None
+    ) -> None:
         super().__init__(spec, ledger)
         self.action_repeat = spec.settings.action_repeat
         self.action_out: np.ndarray | None = None
+        self.goals_settled = goals_settled
+        """Checks the slots' goals all at once (``Goal.row``); None: nodes do not park."""
+        self._goal_rows: list[int] = []
+        self._limits: list[int] = []
 
     def add_slot(
-        self, copy: int, observer: Observer, rewards: StepRewards = NO_STEP_REWARDS
+        self,
+        copy: int,
+        observer: Observer,
+        rewards: StepRewards = NO_STEP_REWARDS,
+        goal_row: int = -1,
+        max_steps: int = 0,
     ) -> int:
-        """Register one node instance of one copy, with what it earns per control step."""
+        """Register one node instance of one copy, with what it earns per control step, its
+        goal's row in ``goals_settled`` (-1: none) and its ``max_steps``."""
         slot = super().add_slot(copy, observer)
         self._step_rewards.append(rewards)
+        self._goal_rows.append(goal_row)
+        self._limits.append(max_steps)
         return slot
 
     def finalize(self, make_learner: LearnerFactory, action_out: np.ndarray | None) -> None:
         super().finalize(make_learner, action_out)
         self.action_out = action_out
+        rows = np.asarray(self._goal_rows, dtype=np.int64)
+        if self.goals_settled is not None and self.slot_count and (rows >= 0).all():
+            copies = int(self.slot_copy.max()) + 1
+            limits = np.asarray(self._limits, dtype=np.int64)
+            self.parking = ParkedSlots(self.requests, copies, rows, limits, self.goals_settled)
 
     def _deciding(self, slots: np.ndarray, plan: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.action_repeat > 1:

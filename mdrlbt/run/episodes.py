@@ -19,10 +19,11 @@ evaluation (``EpisodeLoop.tick`` and ``_advance``):
    contacts, broken rules, completed tasks, picked items, progress toward the target) go
    to the learning nodes that acted.
 
-In step 1 a tree that a waiting leaf parked (``Tree.park``: a ``MoveTo`` on its way, below
-nodes that only pass RUNNING up) is ticked only when its waker (the navigator) says the tick
-would change something; otherwise the waker renews the leaf's request, which is all the tick
-would have done. Parking changes no result (with ``wakers`` cleared every tree is ticked).
+In step 1 a tree that a waiting leaf parked (``Tree.park``: a ``MoveTo`` on its way or a
+``Learn`` deciding, below nodes that only pass RUNNING up) is ticked only when its waker (the
+navigator, the brain's ``ParkedSlots``) says the tick would change something; otherwise the
+waker renews the leaf's request, which is all the tick would have done. Parking changes no
+result (with ``wakers`` cleared every tree is ticked).
 
 A tree ticked again in step 2 re-runs, at the same simulated time, whatever its parents tick
 before the option node: conditions, reactive re-checks and decorators see an unchanged world
@@ -76,12 +77,17 @@ class DecisionSource(Protocol):
 
 
 @runtime_checkable
-class Waker(DecisionSource, Protocol):
-    """A decision source whose requesting leaves park their trees (``Tree.park``)."""
+class Waker(Protocol):
+    """Whom waiting leaves park their trees on (``Tree.park``): the ``Navigator`` of
+    ``MoveTo``, a brain's ``ParkedSlots`` for ``Learn``."""
 
     def wake(self, copies: npt.NDArray[np.intp]) -> npt.NDArray[np.bool_]:
         """Of ``copies`` (parked on this waker), those whose tree must be ticked now; the
         requests of the others are renewed as their ticks would renew them."""
+        ...
+
+    def ticked(self) -> None:
+        """The woken trees were ticked (renewed requests may now be put in order)."""
         ...
 
 
@@ -194,9 +200,10 @@ class EpisodeLoop:
         self.learning = learning
         """Route the per-step rewards to the brains (off when evaluating: nothing learns)."""
         self.max_rounds = max_rounds
-        self.wakers = [answerer for answerer in self.answerers if isinstance(answerer, Waker)]
-        """The answerers that parked trees wait on; cleared, every tree is ticked on every
-        step (the same results, more slowly)."""
+        parkings = [brain.parking for brain in self.brains if brain.parking is not None]
+        self.wakers = [known for known in [*self.answerers, *parkings] if isinstance(known, Waker)]
+        """Whom parked trees wait on (answerers, brains' parkings); cleared, every tree is
+        ticked on every step (the same results, more slowly)."""
         n = world.n_envs
         self.parked_on = np.full(n, -1, dtype=np.int8)
         """Each copy's waker (an index into ``wakers``) while its tree is parked, else -1."""
@@ -221,7 +228,12 @@ class EpisodeLoop:
         decision request; returns every copy's last root status (``Status`` values)."""
         for brain in self.brains:
             brain.new_control_step()
-        self._tick_trees(self._awake(copies) if self.wakers else copies)
+        if self.wakers:
+            self._tick_trees(self._awake(copies))
+            for waker in self.wakers:
+                waker.ticked()
+        else:
+            self._tick_trees(copies)
         self.rounds_used = 0
         for _ in range(self.max_rounds):
             again = self._answer_options()

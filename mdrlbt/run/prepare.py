@@ -259,9 +259,11 @@ def _start(
     from mdrlbt.sim.nodes import TreeContext
 
     world, n_envs = sim.world, sim.n_envs
+    goals = GoalFactory(sim)
     runtime = LearningRuntime.of(
-        specs, n_envs, sim.times(), GoalFactory(sim), ObserverCache(sim), ScenarioRewards(world)
-    )
+        specs, n_envs, sim.times(), goals, ObserverCache(sim), ScenarioRewards(world),
+        goals.settled,
+    )  # fmt: skip
     order = {name: index for index, name in enumerate(runtime.brains)}
     continuous = any(s.kind is BrainKind.ACTION and not s.space.discrete for s in specs)
     if continuous:

@@ -213,10 +213,11 @@ class ReachGoal:
     """Done when the task is done; impossible when the episode does not require it (its
     object is absent). Starting aims the copy's ``target`` observation at the object."""
 
-    __slots__ = ("world", "copy", "task", "obj", "version")
+    __slots__ = ("world", "copy", "task", "obj", "version", "row")
 
     def __init__(self, world: World, copy: int, task: int, obj: int, version: list[int]) -> None:
         self.world, self.copy, self.task, self.obj, self.version = world, copy, task, obj, version
+        self.row = -1
 
     def start(self) -> None:
         if self.obj >= 0:
@@ -235,10 +236,11 @@ class HoldGoal:
     (absent from this episode, or gone) and not held. Starting aims the copy's ``target``
     observation at the item."""
 
-    __slots__ = ("world", "copy", "item", "obj", "version")
+    __slots__ = ("world", "copy", "item", "obj", "version", "row")
 
     def __init__(self, world: World, copy: int, item: int, obj: int, version: list[int]) -> None:
         self.world, self.copy, self.item, self.obj, self.version = world, copy, item, obj, version
+        self.row = -1
 
     def start(self) -> None:
         self.world.set_target(self.copy, self.obj)
@@ -255,10 +257,11 @@ class HoldGoal:
 class CompleteGoal:
     """Done when every task the episode requires is done (the whole scenario)."""
 
-    __slots__ = ("world", "index")
+    __slots__ = ("world", "index", "row")
 
     def __init__(self, world: World, index: int) -> None:
         self.world, self.index = world, index
+        self.row = -1
 
     def start(self) -> None:
         return
@@ -271,7 +274,10 @@ class CompleteGoal:
 
 
 class NoGoal:
-    __slots__ = ()
+    __slots__ = ("row",)
+
+    def __init__(self) -> None:
+        self.row = -1
 
     def start(self) -> None:
         return
@@ -284,14 +290,51 @@ class NoGoal:
 
 
 class GoalFactory:
+    """Makes each copy's goals, and checks many of them at once (``settled``): every goal it
+    makes gets a ``row`` of its table, (kind, copy, a, b) with the kind's two indices."""
+
     def __init__(self, sim: SimWorld) -> None:
         self.sim = sim
         config = sim.world.config
         self.task_names = list(sim.world.rules.task_names)
         self.reach = {spec.reach: name for name, spec in config.tasks.items()}
         self.item_names = list(sim.world.rules.item_names)
+        self._rows: list[tuple[int, int, int, int]] = []
+        self._table = np.zeros((0, 4), dtype=np.int64)
 
     def __call__(self, predicate: str, target: str, copy: int) -> Goal:
+        goal = self._make(predicate, target, copy)
+        goal.row = len(self._rows)
+        if isinstance(goal, ReachGoal):
+            self._rows.append((_REACH, copy, goal.task, 0))
+        elif isinstance(goal, HoldGoal):
+            self._rows.append((_HOLD, copy, goal.item, goal.obj))
+        elif isinstance(goal, CompleteGoal):
+            self._rows.append((_COMPLETE, copy, 0, 0))
+        else:
+            self._rows.append((_NONE, copy, 0, 0))
+        return goal
+
+    def settled(self, rows: np.ndarray) -> np.ndarray:
+        """Whether the goals of ``rows`` are reached or impossible (``reached() or
+        impossible()`` of each, from the same state)."""
+        if len(self._table) != len(self._rows):
+            self._table = np.array(self._rows, dtype=np.int64).reshape(-1, 4)
+        kind, copy, a, b = self._table[rows].T
+        state = self.sim.world.state
+        out = np.zeros(len(rows), dtype=bool)
+        for code in np.unique(kind).tolist():
+            mine = kind == code
+            c, x = copy[mine], a[mine]
+            if code == _REACH:
+                out[mine] = state.done[c, x] | ~state.required[c, x]
+            elif code == _HOLD:
+                out[mine] = state.holding[c, x] | ~state.visible[c, b[mine]]
+            elif code == _COMPLETE:
+                out[mine] = state.succeeded[c]
+        return out
+
+    def _make(self, predicate: str, target: str, copy: int) -> Goal:
         world = self.sim.world
         if predicate == "":
             return NoGoal()
@@ -318,3 +361,7 @@ class GoalFactory:
             valid = ", ".join(GOAL_PREDICATES)
             raise ValueError(f"unknown goal {predicate!r} (valid: {valid})")
         return ReachGoal(world, copy, world.task_index(task), obj, self.sim.version)
+
+
+_NONE, _REACH, _HOLD, _COMPLETE = range(4)
+"""The kinds of goal in ``GoalFactory``'s table."""

@@ -157,6 +157,9 @@ class Navigator:
         self.requested[copies[~woken]] = True
         return woken
 
+    def ticked(self) -> None:
+        """Nothing to do: the navigator answers its requests in any order."""
+
     def can_reach(self, copy: int, obj: int) -> bool:
         world = self.world
         grid = self.grid

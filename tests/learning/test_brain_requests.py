@@ -98,3 +98,52 @@ def test_a_world_obs_size_mismatch_is_refused() -> None:
     message = "brain 'nav' expects 3 observations from the world, a node of copy 0 gives 2"
     with pytest.raises(ValueError, match=f"^{message}$"):
         brain.add_slot(0, ArrayObserver(np.zeros((1, 2), dtype=np.float32)))
+
+
+def parking_brain(copies: int, settled: list[bool], limits: list[int]) -> ActionBrain:
+    """An action brain of one slot per copy whose goals are settled as ``settled`` says."""
+    brain = _brain(2, copies)
+    observer = ArrayObserver(np.zeros((copies, 2), dtype=np.float32))
+    rows = np.array(settled)
+    brain.goals_settled = lambda goal_rows: rows[goal_rows]
+    for copy in range(copies):
+        brain.add_slot(copy, observer, goal_row=copy, max_steps=limits[copy])
+    learner = CountingLearner(brain.space)
+    brain.finalize(lambda obs_size, space, batch: learner, np.zeros(copies, dtype=np.int64))
+    return brain
+
+
+def test_parked_slots_wake_the_copies_whose_learn_would_end_and_renew_the_others() -> None:
+    brain = parking_brain(4, settled=[False, True, False, False], limits=[0, 0, 2, 3])
+    parking, requests = brain.parking, brain.requests
+    assert parking is not None
+    requests.decisions[:] = [5, 0, 2, 2]  # copy 2 used up its 2 decisions, copy 3 has one left
+    for copy in range(4):
+        parking.park(copy, copy)
+    brain.new_control_step()
+    woken = parking.wake(np.arange(4))
+    assert woken.tolist() == [False, True, True, False]
+    assert requests.decisions.tolist() == [6, 0, 2, 3]  # a renewal counts a decision
+    assert requests.asked_at.tolist() == [requests.tick, -1, -1, requests.tick]
+    taken = requests.take(once_per_step=True, with_masks=False)
+    assert taken is not None and taken[0].tolist() == [0, 3]
+
+
+def test_renewed_requests_are_answered_in_copy_order_among_the_ticked_ones() -> None:
+    brain = parking_brain(5, settled=[False] * 5, limits=[0] * 5)
+    parking, requests = brain.parking, brain.requests
+    assert parking is not None
+    for copy in (1, 4):
+        parking.park(copy, copy)
+    brain.new_control_step()
+    parking.wake(np.array([1, 4]))  # before any tree is ticked
+    for slot in (0, 2, 3):  # the woken trees' ticks, in copy order
+        brain.request(slot)
+    parking.ticked()
+    taken = requests.take(once_per_step=True, with_masks=False)
+    assert taken is not None and taken[0].tolist() == [0, 1, 2, 3, 4]
+
+
+def test_a_brain_without_a_goal_check_parks_nothing() -> None:
+    brain, _, _ = action_brain()
+    assert brain.parking is None

@@ -1,5 +1,6 @@
-"""A tree whose running MoveTo only waits is parked: the episode loop leaves it alone until
-the navigator says a tick would change something, and no result changes for it."""
+"""A tree whose running MoveTo or Learn only waits is parked: the episode loop leaves it
+alone until the navigator (or the brain's ``ParkedSlots``) says a tick would change
+something, and no result changes for it."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from mdrlbt.compiler import compile_tree
 from mdrlbt.dsl.loader import load_document
 from mdrlbt.evaluation import prepare as prepare_eval
 from mdrlbt.evaluation.evaluate import record
-from mdrlbt.run.prepare import prepare
+from mdrlbt.run.prepare import learning_registry, prepare
 from mdrlbt.sim.world import World
 from mdrlbt.testing import small_tree
 
@@ -85,6 +86,18 @@ def test_a_move_to_does_not_park_where_a_tick_could_change_something(
     assert parked_names(tmp_path, root) == [], why
 
 
+def test_learn_nodes_park_below_nodes_that_only_pass_running_up(tmp_path: Path) -> None:
+    def parkable(text: str) -> list[str]:
+        path = tmp_path / "tree.yaml"
+        path.write_text(text, encoding="utf-8")
+        blueprint = compile_tree(load_document(str(path)), learning_registry())
+        return [blueprint.nodes[index].kind for index in blueprint.parkable]
+
+    assert parkable(small_tree()) == ["Learn", "Learn"]
+    reactive = small_tree().replace("  Sequence:", "  ReactiveSequence:")
+    assert reactive != small_tree() and parkable(reactive) == []
+
+
 def test_the_navigator_wakes_a_parked_tree_when_its_move_to_would_end(tmp_path: Path) -> None:
     world = World("fire_rescue_1", 2, seed=0)
     copies = Copies(world, tree_file(tmp_path, "fire_rescue_1", "  MoveTo: {object: victim}\n"))
@@ -105,28 +118,57 @@ def test_the_navigator_wakes_a_parked_tree_when_its_move_to_would_end(tmp_path: 
     assert [tree.waker for tree in copies.trees] == [None, None]
 
 
-def evaluate_both_ways(path: str, episodes: int) -> list[tuple[Any, Any]]:
-    """The log and the recording of its first 3 episodes, with and without parking."""
+class ParkedCounter:
+    """Counts the trees found parked at each measured step of ``loop``."""
+
+    def __init__(self, loop: Any) -> None:
+        self.loop, self.step, self.parked = loop, loop.measure_step, 0
+
+    def measure_step(self) -> np.ndarray:
+        self.parked += int((self.loop.parked_on >= 0).sum())
+        return self.step()
+
+
+def evaluate_both_ways(
+    path: str, episodes: int, deterministic: bool = True
+) -> list[tuple[Any, Any, int]]:
+    """The log, the recording of its first 3 episodes and how many trees were found parked,
+    with and without parking."""
     results = []
     for parking in (True, False):
-        run = prepare_eval(path, 16, seed=5)
+        run = prepare_eval(path, 16, seed=5, deterministic=deterministic)
         if not parking:
             run.loop.wakers.clear()
-        recorder = record(run, 3, path, seed=5)
+        recorder = record(run, 3, path, seed=5, stochastic=not deterministic)
+        counter = ParkedCounter(run.loop)
+        run.loop.measure_step = counter.measure_step  # type: ignore[method-assign]
         log = run.loop.run(episodes)
-        results.append((log, replace(recorder.recording(), created_us=0)))
+        results.append((log, replace(recorder.recording(), created_us=0), counter.parked))
     return results
+
+
+def assert_same_evaluations(path: str, deterministic: bool = True) -> None:
+    (parked, parked_recording, count), (ticked, ticked_recording, none) = evaluate_both_ways(
+        path, 24, deterministic
+    )
+    assert count > 0 and none == 0  # trees did park, and only with wakers
+    for field in ("scores", "times", "completed", "wall_contacts", "violations"):
+        assert np.array_equal(getattr(parked, field), getattr(ticked, field)), field
+    # every status change and decision, step by step, as a Groot2 trace shows them
+    assert pickle.dumps(parked_recording) == pickle.dumps(ticked_recording)
 
 
 @pytest.mark.parametrize("tree", ["exp1_bt", "exp3_bt"])
 def test_parking_changes_no_evaluation(tree: str) -> None:
-    (parked, parked_recording), (ticked, ticked_recording) = evaluate_both_ways(
-        str(ROOT / "trees" / f"{tree}.yaml"), 24
-    )
-    for field in ("scores", "times", "completed", "wall_contacts", "violations"):
-        assert np.array_equal(getattr(parked, field), getattr(ticked, field)), field
-    # every status change, decision by decision, as a Groot2 trace shows them
-    assert pickle.dumps(parked_recording) == pickle.dumps(ticked_recording)
+    assert_same_evaluations(str(ROOT / "trees" / f"{tree}.yaml"))
+
+
+@pytest.mark.parametrize("deterministic", [True, False], ids=["greedy", "stochastic"])
+def test_parking_learn_nodes_changes_no_evaluation_of_a_trained_tree(
+    deterministic: bool,
+) -> None:
+    run_dir = ROOT / "experiments" / "results" / "runs" / "exp1_bt_ppo" / "seed_0"
+    assert_same_evaluations(str(run_dir), deterministic)
 
 
 FETCH = "Learn: {brain: navigator, goal: reach, target: victim, max_steps: 12}\n"
@@ -146,14 +188,16 @@ def test_parking_changes_no_training(tmp_path: Path) -> None:
         run = prepare(path, 8, seed=2)
         if not parking:
             run.loop.wakers.clear()
-        actions, parked = [], 0
+        actions, parked, kinds = [], 0, set()
         for _ in range(400):
             run.loop.step()
             actions.append(run.loop.action_out.copy())
             parked += int((run.loop.parked_on >= 0).sum())
+            kinds |= {type(tree.waker).__name__ for tree in run.loop.trees if tree.waker}
+        assert kinds == {"Navigator", "ParkedSlots"}  # both kinds of leaf parked
         assert run.brains["navigator"].learner.updates > 2  # the policy moved meanwhile
         runs.append((np.array(actions), run.world.agent_xy.copy(), parked))
     (actions_parked, xy_parked, parked), (actions_ticked, xy_ticked, none) = runs
-    assert parked > 0 and none == 0  # the MoveTo did park, and only with wakers
+    assert parked > 0 and none == 0  # the trees did park, and only with wakers
     assert np.array_equal(actions_parked, actions_ticked)
     assert np.array_equal(xy_parked, xy_ticked)
