@@ -171,10 +171,20 @@ class RuleContext:
     decision_seconds: float
     touch_distance: float = field(init=False)
     violation_reward: npt.NDArray[np.float64] = field(init=False)
+    items: bool = field(init=False)
+    """The scenario has items to pick up."""
+    needs_items: bool = field(init=False)
+    """Some task needs an item (so hazard and wrong-item zones exist)."""
+    staged: bool = field(init=False)
+    """The tasks have more than one stage (so stages close and order zones exist)."""
 
     def __post_init__(self) -> None:
+        rules = self.rules
         self.touch_distance = self.config.agent.radius + self.config.rules.wall_contact_margin
-        self.violation_reward = self.rules.violation_penalty * self.config.reward.violation
+        self.violation_reward = rules.violation_penalty * self.config.reward.violation
+        self.items = len(rules.item_object) > 0
+        self.needs_items = bool(rules.task_needs_item.any())
+        self.staged = len(set(rules.task_stage.tolist())) > 1
 
 
 def _onsets(state: EpisodeState, kind: int, now: BoolArray) -> npt.NDArray[np.int64]:
@@ -197,31 +207,39 @@ def apply_rules(context: RuleContext, state: EpisodeState, agent_xy: np.ndarray)
     distance = np.hypot(offset[..., 0], offset[..., 1])
     within = state.visible & (distance <= rules.reach_radius) & active[:, None]
 
-    picked = within[:, rules.item_object]
-    state.holding |= picked
-    state.visible[:, rules.item_object] &= ~picked
+    # What a scenario cannot have is not computed: without items nothing is picked up; with
+    # one stage every task is open; with no task needing an item no hazard or wrong-item zone
+    # exists. The state and the reward come out the same (the skipped terms are all zero).
+    picked = 0
+    if context.items:
+        picked_now = within[:, rules.item_object]
+        state.holding |= picked_now
+        state.visible[:, rules.item_object] &= ~picked_now
+        picked = picked_now.sum(axis=1)
 
-    fitting_held = (state.holding.astype(np.float64) @ rules.fits) > 0
-    holding_any = state.holding.any(axis=1)[:, None]
-    is_open = open_tasks(rules, state)
     reached = within[:, rules.task_object]
     pending = state.required & ~state.done
-    item_ok = ~rules.task_needs_item | fitting_held
-    completed = reached & is_open & pending & item_ok
+    completed = reached & pending
+    if context.staged:
+        is_open = open_tasks(rules, state)
+        completed &= is_open
+    if context.needs_items:
+        fitting_held = (state.holding.astype(np.float64) @ rules.fits) > 0
+        completed &= ~rules.task_needs_item | fitting_held
     state.done |= completed
     state.visible[:, rules.task_object] &= ~completed
 
-    needs_missing = rules.task_needs_item & ~fitting_held & ~state.done
-    near = state.visible[:, rules.task_object] & active[:, None]
-    near &= distance[:, rules.task_object] <= config.rules.hazard_radius
-    violation_onsets = np.stack(
-        [
-            _onsets(state, 0, near & needs_missing),
-            _onsets(state, 1, reached & needs_missing & holding_any),
-            _onsets(state, 2, reached & ~is_open & pending),
-        ],
-        axis=1,
-    )
+    onsets = [np.zeros(state.n, dtype=np.int64)] * len(VIOLATIONS)
+    if context.needs_items:
+        needs_missing = rules.task_needs_item & ~fitting_held & ~state.done
+        near = state.visible[:, rules.task_object] & active[:, None]
+        near &= distance[:, rules.task_object] <= config.rules.hazard_radius
+        holding_any = state.holding.any(axis=1)[:, None]
+        onsets[HAZARD] = _onsets(state, HAZARD, near & needs_missing)
+        onsets[WRONG_ITEM] = _onsets(state, WRONG_ITEM, reached & needs_missing & holding_any)
+    if context.staged:
+        onsets[ORDER] = _onsets(state, ORDER, reached & ~is_open & pending)
+    violation_onsets = np.stack(onsets, axis=1)
 
     touching = context.walls.distance(agent_xy).min(axis=1, initial=np.inf)
     touching = (touching <= context.touch_distance) & active
@@ -240,7 +258,7 @@ def apply_rules(context: RuleContext, state: EpisodeState, agent_xy: np.ndarray)
     reward[:] = reward_spec.per_decision * active
     reward += reward_spec.task_completed * completed.sum(axis=1)
     reward += reward_spec.all_completed * newly_succeeded
-    reward += reward_spec.item_picked * picked.sum(axis=1)
+    reward += reward_spec.item_picked * picked
     reward += reward_spec.wall_contact * wall_onsets
     reward += violation_onsets @ context.violation_reward
     state.episode_return += reward

@@ -220,7 +220,7 @@ class World:
             motion = [episode_rng(self.seed, int(e), MOTION) for e in episodes]
             self._motion_noise.restart(rows.tolist(), motion)
         self.target[rows] = NO_TARGET
-        self._sync_mocap()
+        self._sync_mocap(rows)
 
     def mark_finished(self, mask: npt.ArrayLike) -> None:
         """Stop the clock of copies whose tree has finished (Success or Failure)."""
@@ -267,10 +267,18 @@ class World:
         apply_rules(self.context, self.state, self.agent_xy)
         self._sync_mocap()
 
-    def _sync_mocap(self) -> None:
+    def _sync_mocap(self, rows: npt.NDArray[np.intp] | None = None) -> None:
+        """The objects' mocap bodies where the state puts them, in every copy or in ``rows``
+        (the others already are)."""
         mocap = self.scene.object_mocap
-        self._mocap[:, mocap, :2] = self.state.object_xy
-        self._mocap[:, mocap, 2] = np.where(self.state.visible, self._object_z, HIDDEN_Z)
+        state = self.state
+        if rows is None:
+            self._mocap[:, mocap, :2] = state.object_xy
+            self._mocap[:, mocap, 2] = np.where(state.visible, self._object_z, HIDDEN_Z)
+            return
+        grid = np.ix_(rows, mocap)
+        self._mocap[grid + (slice(0, 2),)] = state.object_xy[rows]
+        self._mocap[grid + (2,)] = np.where(state.visible[rows], self._object_z, HIDDEN_Z)
 
     def object_colours(self) -> list[tuple[float, float, float]]:
         """Every object's RGB (0-1) as its scene paints it, in ``rules.object_names`` order."""
