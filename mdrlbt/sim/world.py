@@ -67,6 +67,18 @@ at any thread count."""
 DEFAULT_SIM_THREADS = 2
 
 
+def reset_state(model: mujoco.MjModel) -> npt.NDArray[np.float64] | None:
+    """A simulation's integration state (``mjSTATE_INTEGRATION``: all a step reads, one row
+    of ``Batch.state``) just after ``mj_resetData``; None for a model with plugins, whose
+    reset only MuJoCo can do."""
+    if model.nplugin:
+        return None
+    integration = mujoco.mjtState.mjSTATE_INTEGRATION
+    state = np.empty(mujoco.mj_stateSize(model, integration))
+    mujoco.mj_getState(model, mujoco.MjData(model), state, integration)
+    return state
+
+
 def sim_threads() -> int:
     value = os.environ.get(SIM_THREADS_VARIABLE, "")
     return int(value) if value.isdigit() and int(value) > 0 else DEFAULT_SIM_THREADS
@@ -87,6 +99,9 @@ class World:
         self.n_envs = n_envs
         threads = sim_threads() if nthread is None else nthread
         self.batch = mujoco.batch.Batch(scene.model, n_envs, threads)
+        self.initial_state = reset_state(scene.model)
+        """A copy's integration state after a reset, written by ``reset``; None: ``Batch.reset``
+        resets."""
         self._qpos = self.batch.bind("qpos")
         self._qvel = self.batch.bind("qvel")
         self._ctrl = self.batch.bind("ctrl")
@@ -198,7 +213,14 @@ class World:
             rows = np.flatnonzero(given) if given.dtype == bool else given.astype(np.intp)
         if len(rows) == 0:
             return
-        self.batch.reset(rows, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        if self.initial_state is None:
+            self.batch.reset(rows, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        else:
+            # Batch.reset hands even one copy to the batch's threads (about 0.1 ms quiet, up
+            # to a scheduler quantum on a busy machine); a batch that is not persistent keeps
+            # each copy's whole integration state in its state rows, so writing mj_resetData's
+            # values there is the same reset (tests/sim/test_world_reset.py)
+            self.batch.state[rows] = self.initial_state
         state, rules = self.state, self.rules
         state.clear(rows)
         if first_episode is not None:
