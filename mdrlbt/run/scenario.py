@@ -25,6 +25,7 @@ from mdrlbt.learning.defaults import PROGRESS_PER_HALF_EXTENT
 from mdrlbt.learning.transitions import SIGNALS
 from mdrlbt.rl.transitions import ActionSpace
 from mdrlbt.sim.scenario_catalog import ACTION_SPACES, GOAL_PREDICATES
+from mdrlbt.sim.task_rules import EpisodeState
 from mdrlbt.sim.world import World
 
 
@@ -230,6 +231,16 @@ class ReachGoal:
     def impossible(self) -> bool:
         return not self.world.state.required[self.copy, self.task]
 
+    def indices(self) -> tuple[int, int]:
+        return self.task, 0
+
+    @staticmethod
+    def settled(
+        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        """``reached() or impossible()`` of many goals of this kind (``indices`` as ``a, b``)."""
+        return state.done[copies, a] | ~state.required[copies, a]
+
 
 class HoldGoal:
     """Done when the copy holds the item; impossible when the item is not there to pick up
@@ -253,6 +264,15 @@ class HoldGoal:
         state = self.world.state
         return not state.visible[self.copy, self.obj] and not state.holding[self.copy, self.item]
 
+    def indices(self) -> tuple[int, int]:
+        return self.item, self.obj
+
+    @staticmethod
+    def settled(
+        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        return state.holding[copies, a] | ~state.visible[copies, b]
+
 
 class CompleteGoal:
     """Done when every task the episode requires is done (the whole scenario)."""
@@ -272,6 +292,15 @@ class CompleteGoal:
     def impossible(self) -> bool:
         return False
 
+    def indices(self) -> tuple[int, int]:
+        return 0, 0
+
+    @staticmethod
+    def settled(
+        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        return state.succeeded[copies]
+
 
 class NoGoal:
     __slots__ = ("row",)
@@ -288,10 +317,20 @@ class NoGoal:
     def impossible(self) -> bool:
         return False
 
+    def indices(self) -> tuple[int, int]:
+        return 0, 0
+
+    @staticmethod
+    def settled(
+        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        return np.zeros(len(copies), dtype=bool)
+
 
 class GoalFactory:
     """Makes each copy's goals, and checks many of them at once (``settled``): every goal it
-    makes gets a ``row`` of its table, (kind, copy, a, b) with the kind's two indices."""
+    makes gets a ``row`` of its table, (kind, copy, a, b) with the goal's ``indices``, and
+    each kind's ``settled`` checks its rows."""
 
     def __init__(self, sim: SimWorld) -> None:
         self.sim = sim
@@ -305,14 +344,7 @@ class GoalFactory:
     def __call__(self, predicate: str, target: str, copy: int) -> Goal:
         goal = self._make(predicate, target, copy)
         goal.row = len(self._rows)
-        if isinstance(goal, ReachGoal):
-            self._rows.append((_REACH, copy, goal.task, 0))
-        elif isinstance(goal, HoldGoal):
-            self._rows.append((_HOLD, copy, goal.item, goal.obj))
-        elif isinstance(goal, CompleteGoal):
-            self._rows.append((_COMPLETE, copy, 0, 0))
-        else:
-            self._rows.append((_NONE, copy, 0, 0))
+        self._rows.append((_KINDS.index(type(goal)), copy, *goal.indices()))  # type: ignore[attr-defined]
         return goal
 
     def settled(self, rows: np.ndarray) -> np.ndarray:
@@ -325,13 +357,7 @@ class GoalFactory:
         out = np.zeros(len(rows), dtype=bool)
         for code in np.unique(kind).tolist():
             mine = kind == code
-            c, x = copy[mine], a[mine]
-            if code == _REACH:
-                out[mine] = state.done[c, x] | ~state.required[c, x]
-            elif code == _HOLD:
-                out[mine] = state.holding[c, x] | ~state.visible[c, b[mine]]
-            elif code == _COMPLETE:
-                out[mine] = state.succeeded[c]
+            out[mine] = _KINDS[code].settled(state, copy[mine], a[mine], b[mine])
         return out
 
     def _make(self, predicate: str, target: str, copy: int) -> Goal:
@@ -363,5 +389,5 @@ class GoalFactory:
         return ReachGoal(world, copy, world.task_index(task), obj, self.sim.version)
 
 
-_NONE, _REACH, _HOLD, _COMPLETE = range(4)
-"""The kinds of goal in ``GoalFactory``'s table."""
+_KINDS = (NoGoal, ReachGoal, HoldGoal, CompleteGoal)
+"""The kinds of goal in ``GoalFactory``'s table, by code."""

@@ -191,7 +191,7 @@ class Navigator:
     def _around_rule_zones(self, rows: np.ndarray, xy: np.ndarray, aim: np.ndarray) -> np.ndarray:
         world = self.world
         state, rules = world.state, world.rules
-        if not (rules.task_needs_item.any() or len(set(rules.task_stage.tolist())) > 1):
+        if not (world.context.needs_items or world.context.staged):  # no zone to go around
             return aim
         fitting = (state.holding[rows].astype(np.float64) @ rules.fits) > 0
         holding_any = state.holding[rows].any(axis=1)[:, None]

@@ -201,3 +201,31 @@ def test_parking_changes_no_training(tmp_path: Path) -> None:
     assert parked > 0 and none == 0  # the trees did park, and only with wakers
     assert np.array_equal(actions_parked, actions_ticked)
     assert np.array_equal(xy_parked, xy_ticked)
+
+
+def test_goals_settled_all_at_once_as_each_goal_says() -> None:
+    from mdrlbt.run.scenario import GoalFactory, SimWorld
+
+    world = World("fire_rescue_2", 8, seed=3)
+    goals = GoalFactory(SimWorld(world))
+    made = [
+        goals(predicate, target, copy)
+        for copy in range(8)
+        for predicate, target in (
+            ("reach", "victim"), ("hold", "extinguisher"), ("complete", ""), ("", ""),
+        )
+    ]  # fmt: skip
+    rows = np.array([goal.row for goal in made])
+    actions = np.random.default_rng(0).integers(0, 4, size=(40, 8))
+    seen = set()
+    for index, step in enumerate(actions):
+        if index == 20:  # two copies reach the victim and the extinguisher
+            for copy, name in ((0, "victim"), (1, "extinguisher")):
+                xy = world.state.object_xy[copy, world.object_index(name)]
+                world.pose_agent(copy, (float(xy[0]), float(xy[1])))
+        world.set_actions(step)
+        world.step()
+        each = [goal.reached() or goal.impossible() for goal in made]
+        assert goals.settled(rows).tolist() == each
+        seen |= set(each)
+    assert seen == {True, False}
