@@ -70,6 +70,10 @@ rows:
      steps: 10000000, paper: {steps: 1.0e8}}
   - {id: exp3_sac, experiment: 3, model: SAC (other), tree: ../trees/exp3_sac.yaml,
      steps: 10000000, paper: {steps: 1.0e8}}
+  # the mixed tree with its three SAC options replaced by the composites they reorder: the
+  # paper's "simple model of BT_ppo", one of its "other" rows
+  - {id: exp3_bt_ppo, experiment: 3, model: BT_ppo (other), tree: ../trees/exp3_bt_ppo.yaml,
+     steps: 10000000, paper: {steps: 1.0e8}}
   - {id: exp3_mixed, experiment: 3, model: mixed, tree: ../trees/exp3_mixed.yaml,
      steps: 10000000, paper: {score: 90.2595, time: 19.5666, steps: 1.0e8}}
   # ---- the 2D game (section 5.2, "2D"; Figure 8f, no Table 1 entry)
@@ -99,7 +103,7 @@ claims:
   - text: only the mixed model scores positive in experiment 3
     kind: only_positive
     rows: [exp3_mixed]
-    others: [exp3_ppo, exp3_sac]
+    others: [exp3_ppo, exp3_sac, exp3_bt_ppo]
   - text: curiosity helps on coins_2d
     kind: beats
     rows: [coins_bt_ppo_curiosity]

@@ -17,7 +17,7 @@ from mdrlbt.experiment import load_table
 ROOT = Path(__file__).resolve().parents[2]
 OWN_TREES = (
     "exp1_sac", "exp1_bt_sac", "exp1_option_ppo", "exp1_option_pre", "exp2_ppo", "exp2_sac",
-    "exp2_bt_ppo", "exp3_ppo", "exp3_sac", "exp3_mixed", "coins_bt_ppo",
+    "exp2_bt_ppo", "exp3_ppo", "exp3_sac", "exp3_bt_ppo", "exp3_mixed", "coins_bt_ppo",
     "coins_bt_ppo_curiosity", "exp1_bt_nearest",
 )  # fmt: skip
 GOOD = """\
