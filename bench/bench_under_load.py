@@ -22,7 +22,6 @@ import os
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -30,29 +29,18 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-TREE = Path(__file__).resolve().parents[1] / "trees" / "exp1_bt_ppo.yaml"
-N_ENVS = 32
+from bench_train import N_ENVS, TREE, train_round  # noqa: E402
+
 SPIN = "while True: pass"
-
-
-def train_speed(tree: Path, steps: int, seed: int) -> float:
-    from mdrlbt.training import train
-
-    with tempfile.TemporaryDirectory() as run_dir:
-        start = time.perf_counter()
-        result = train(
-            tree, steps, Path(run_dir) / "run", seed=seed, n_envs=N_ENVS,
-            checkpoint_every=10 * steps, log_every=10 * steps,
-        )  # fmt: skip
-        return result.steps / (time.perf_counter() - start)
 
 
 def loaded_speed(tree: Path, steps: int, seed: int, hogs: int) -> float:
     spinning = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(hogs)]
     try:
         time.sleep(0.5)  # the hogs are running before the clock starts
-        return train_speed(tree, steps, seed)
+        return train_round(tree, steps, seed)
     finally:
         for hog in spinning:
             hog.kill()
@@ -66,7 +54,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--hogs", type=int, default=1, help="busy processes beside the loaded side")
     flags = parser.parse_args()
-    train_speed(flags.tree, 2048, 99)  # untimed warm-up (torch._dynamo loads with the optimizer)
+    train_round(flags.tree, 2048, 99)  # untimed warm-up (torch._dynamo loads with the optimizer)
     load_before = os.getloadavg()[0]
     quiet: list[float] = []
     loaded: list[float] = []

@@ -1,14 +1,15 @@
 """The scenario as learning nodes see it: the world adapter, goals, observers, rewards.
 
 - ``SimWorld`` adapts a ``World`` to the ``EpisodeLoop``'s ``ScenarioWorld`` (arrays over
-  copies) and counts the changes of the world state (``version``) for the observers.
+  copies).
 - A copy's tree gets the scenario's ``TreeContext`` (scenario nodes, ``MoveTo`` with its
   ``Navigator``) whose ``learning`` is the copy's link to the brains.
 - Goals: ``reach`` an object (the task that reaches it), ``task`` by name, ``hold`` an item
   (pick it up), or ``complete`` (every required task of the episode: the flat baseline's
   goal). They read the world's episode state at their copy's row.
-- Observers gather rows of ``World.observe(groups)``, computed once per world change, not
-  once per request; the ray fan only of the copies that ask (one ``Batch.ray`` call).
+- Observers gather rows of ``World.observe(groups)``, computed once per world change
+  (``World.version``), not once per request; the ray fan only of the copies that ask (one
+  ``Batch.ray`` call).
 - ``ScenarioRewards``: the task file's reward scale as defaults of ``Learn`` reward constants.
 - ``action_space``: a brain's ``actions:`` as its learner's ``ActionSpace``
   (the table of spaces is ``sim.scenario_catalog.ACTION_SPACES``).
@@ -42,15 +43,13 @@ def action_space(name: str) -> ActionSpace | None:
 
 
 class SimWorld:
-    """``ScenarioWorld`` over a ``World``; ``version[0]`` counts changes of the world state
-    (steps, resets, new targets) so that observers know when to recompute. It also measures
+    """``ScenarioWorld`` over a ``World``. It also measures
     each copy's progress toward its current target: the straight-line distance before a
     step minus the distance after it, to the target set when the step began."""
 
     def __init__(self, world: World) -> None:
         self.world = world
         self.n_envs = world.n_envs
-        self.version = [0]
         self.decision_seconds = float(world.scene.decision_seconds)
         self.time_limit = float(world.config.time_limit)
         self._totals = np.zeros((world.n_envs, len(SIGNALS)))
@@ -77,12 +76,10 @@ class SimWorld:
         before = self._target_distance()
         self.world.step()
         self._progress += before - self._target_distance()
-        self.version[0] += 1
 
     def reset(self, copies: np.ndarray | None = None, first_episode: int | None = None) -> None:
         self.world.reset(copies, first_episode)
         self._progress[slice(None) if copies is None else copies] = 0.0
-        self.version[0] += 1
 
     @property
     def episode(self) -> np.ndarray:
@@ -180,7 +177,7 @@ class GroupsObserver:
         """Copies whose fan was cast since the world last changed."""
 
     def gather(self, copies: np.ndarray, out: np.ndarray) -> None:
-        version = self.sim.version[0]
+        version = self.sim.world.version
         if self._seen != version:
             if self.groups:
                 self._rows[:] = self.sim.world.observe(self.groups, copies)
@@ -214,16 +211,15 @@ class ReachGoal:
     """Done when the task is done; impossible when the episode does not require it (its
     object is absent). Starting aims the copy's ``target`` observation at the object."""
 
-    __slots__ = ("world", "copy", "task", "obj", "version", "row")
+    __slots__ = ("world", "copy", "task", "obj", "row")
 
-    def __init__(self, world: World, copy: int, task: int, obj: int, version: list[int]) -> None:
-        self.world, self.copy, self.task, self.obj, self.version = world, copy, task, obj, version
+    def __init__(self, world: World, copy: int, task: int, obj: int) -> None:
+        self.world, self.copy, self.task, self.obj = world, copy, task, obj
         self.row = -1
 
     def start(self) -> None:
         if self.obj >= 0:
             self.world.set_target(self.copy, self.obj)
-            self.version[0] += 1
 
     def reached(self) -> bool:
         return bool(self.world.state.done[self.copy, self.task])
@@ -247,15 +243,14 @@ class HoldGoal:
     (absent from this episode, or gone) and not held. Starting aims the copy's ``target``
     observation at the item."""
 
-    __slots__ = ("world", "copy", "item", "obj", "version", "row")
+    __slots__ = ("world", "copy", "item", "obj", "row")
 
-    def __init__(self, world: World, copy: int, item: int, obj: int, version: list[int]) -> None:
-        self.world, self.copy, self.item, self.obj, self.version = world, copy, item, obj, version
+    def __init__(self, world: World, copy: int, item: int, obj: int) -> None:
+        self.world, self.copy, self.item, self.obj = world, copy, item, obj
         self.row = -1
 
     def start(self) -> None:
         self.world.set_target(self.copy, self.obj)
-        self.version[0] += 1
 
     def reached(self) -> bool:
         return bool(self.world.state.holding[self.copy, self.item])
@@ -377,7 +372,7 @@ class GoalFactory:
                 valid = ", ".join(self.item_names) or "none in this scenario"
                 raise ValueError(f"goal 'hold': {target!r} is not an item (valid: {valid})")
             obj = world.object_index(target)
-            return HoldGoal(world, copy, world.item_index(target), obj, self.sim.version)
+            return HoldGoal(world, copy, world.item_index(target), obj)
         elif predicate == "task":
             if target not in self.task_names:
                 valid = ", ".join(self.task_names)
@@ -386,7 +381,7 @@ class GoalFactory:
         else:
             valid = ", ".join(GOAL_PREDICATES)
             raise ValueError(f"unknown goal {predicate!r} (valid: {valid})")
-        return ReachGoal(world, copy, world.task_index(task), obj, self.sim.version)
+        return ReachGoal(world, copy, world.task_index(task), obj)
 
 
 _KINDS = (NoGoal, ReachGoal, HoldGoal, CompleteGoal)

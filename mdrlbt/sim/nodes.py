@@ -187,14 +187,13 @@ class Near(_ScenarioLeaf, ConditionNode):
 class SetTarget(_ScenarioLeaf, ActionNode):
     """Points the copy's ``target`` observation at the object; SUCCESS."""
 
-    __slots__ = ("named", "copy", "item", "targets")
+    __slots__ = ("named", "copy", "item", "world")
 
     def fetch(self, context: TreeContext) -> None:
-        self.targets = context.world.target
+        self.world = context.world
 
     def tick(self) -> Status:
-        index = self.current()
-        self.targets[self.copy] = index
+        self.world.set_target(self.copy, self.current())
         return SUCCESS
 
 
@@ -215,7 +214,7 @@ class MoveTo(_ScenarioLeaf, ActionNode):
 
     __slots__ = (
         "named", "copy", "item", "navigator", "reach2", "visible", "object_xy", "agent_xy",
-        "unreachable", "targets", "may_park",
+        "unreachable", "world", "may_park",
     )  # fmt: skip
     can_park = True
 
@@ -235,7 +234,7 @@ class MoveTo(_ScenarioLeaf, ActionNode):
         self.object_xy = world.state.object_xy
         self.agent_xy = world.agent_xy
         self.unreachable = context.navigator.unreachable
-        self.targets = world.target
+        self.world = world
 
     def tick(self) -> Status:
         index = self.current()
@@ -243,7 +242,7 @@ class MoveTo(_ScenarioLeaf, ActionNode):
         if self.status is not RUNNING:
             if not self.visible[copy, index] or not self.navigator.can_reach(copy, index):
                 return FAILURE
-            self.targets[copy] = index
+            self.world.set_target(copy, index)
             self.unreachable[copy] = False
         elif not self.visible[copy, index]:
             return SUCCESS

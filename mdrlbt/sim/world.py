@@ -121,6 +121,10 @@ class World:
         self.movers = Movers(config, scene.walls, n_envs, scene.decision_seconds)
         self.context = RuleContext(config, rules, scene.walls, scene.decision_seconds)
         self.target = np.full(n_envs, NO_TARGET, dtype=np.intp)
+        """Each copy's target object (``NO_TARGET``: none); write it with ``set_target``."""
+        self.version = 0
+        """Counts the changes of what an observation reads (steps, resets, targets, scripted
+        poses), so that an observer computed at one version is valid until the next."""
         self._copies = np.arange(n_envs)
         self.seed = seed
         self.next_episode = 0
@@ -243,6 +247,7 @@ class World:
             self._motion_noise.restart(rows.tolist(), motion)
         self.target[rows] = NO_TARGET
         self._sync_mocap(rows)
+        self.version += 1
 
     def mark_finished(self, mask: npt.ArrayLike) -> None:
         """Stop the clock of copies whose tree has finished (Success or Failure)."""
@@ -253,14 +258,18 @@ class World:
         self.agent_xy[index] = xy
         self.agent_yaw[index] = yaw
         self.agent_velocity[index] = 0.0
+        self.version += 1
 
     def move_object(self, index: int, object_index: int, xy: tuple[float, float]) -> None:
         """Put an object of copy ``index`` at ``xy`` (scripted set-ups)."""
         self.state.object_xy[index, object_index] = xy
         self._sync_mocap()
+        self.version += 1
 
     def set_target(self, index: int, object_index: int) -> None:
-        self.target[index] = object_index
+        if self.target[index] != object_index:
+            self.target[index] = object_index
+            self.version += 1
 
     def set_actions(self, actions: npt.ArrayLike) -> None:
         """Discrete move4 actions (N,) ints, or continuous [thrust, turn] (N, 2) in [-1, 1]."""
@@ -288,6 +297,7 @@ class World:
             self.movers.step(self.state, self.agent_xy, turns)
         apply_rules(self.context, self.state, self.agent_xy)
         self._sync_mocap()
+        self.version += 1
 
     def _sync_mocap(self, rows: npt.NDArray[np.intp] | None = None) -> None:
         """The objects' mocap bodies where the state puts them, in every copy or in ``rows``

@@ -35,3 +35,16 @@ def test_a_copy_that_does_not_ask_is_not_cast() -> None:
     observer.gather(np.array([2]), np.zeros((1, observer.size), np.float32))
     assert (sim.world.rays.dist[[0, 1, 3]] == 99.0).all()
     assert (sim.world.rays.dist[2] != 99.0).all()
+
+
+def test_a_new_target_is_seen_by_the_next_gather_of_the_same_step() -> None:
+    # A tree may aim its copy (SetTarget, MoveTo, a goal's start) after another copy's
+    # node has gathered: the rows computed before must not be handed out again.
+    sim = SimWorld(World("fire_rescue_1", 3, seed=3))
+    observer = GroupsObserver(sim, ("target",))
+    out = np.zeros((1, observer.size), np.float32)
+    observer.gather(np.array([0]), out)
+    sim.world.set_target(1, sim.world.object_index("fire"))
+    observer.gather(np.array([1]), out)
+    np.testing.assert_array_equal(out[0], sim.world.observe(("target",))[1])
+    assert out[0].any()

@@ -11,6 +11,7 @@ from sim_trees import Copies, tree_file
 
 from mdrlbt.compiler.scenario_checks import check_scenario_names
 from mdrlbt.dsl.loader import load_document
+from mdrlbt.run.scenario import GroupsObserver, SimWorld
 from mdrlbt.sim.navigation import build_grid
 from mdrlbt.sim.world import World
 
@@ -67,6 +68,20 @@ def test_set_target_points_only_its_copy(tmp_path: Path, world2: World) -> None:
     copies = _one_node(tmp_path, world2, "SetTarget: {object: extinguisher}")
     copies.trees[1].tick_once()
     assert world2.target.tolist() == [-1, world2.object_index("extinguisher"), -1]
+
+
+def test_set_target_is_seen_by_an_observer_that_gathered_before(
+    tmp_path: Path, world2: World
+) -> None:
+    observer = GroupsObserver(SimWorld(world2), ("target",))
+    before = np.zeros((COPIES, observer.size), np.float32)
+    observer.gather(np.arange(COPIES), before)
+    copies = _one_node(tmp_path, world2, "SetTarget: {object: extinguisher}")
+    copies.trees[1].tick_once()
+    after = np.zeros((COPIES, observer.size), np.float32)
+    observer.gather(np.arange(COPIES), after)
+    np.testing.assert_array_equal(after, world2.observe(("target",)))
+    assert (after[1] != before[1]).any()
 
 
 def test_blackboard_ports_resolve_the_name_they_hold(tmp_path: Path, world2: World) -> None:
