@@ -42,6 +42,17 @@ def row_values(
     return found
 
 
+def compute_spent(results: dict[tuple[str, int], UnitResult]) -> str:
+    """The whole table's cost so far: control steps trained and hours of training and
+    evaluation, summed over the (row, seed) units done."""
+    steps = sum(result.trained_steps for result in results.values())
+    seconds = sum(result.train_seconds + result.eval_seconds for result in results.values())
+    return (
+        f"In all, the {len(results)} (row, seed) units done trained {steps:,} control steps "
+        f"and took {seconds / 3600:.1f} hours of training and evaluation, summed over the units."
+    )
+
+
 def publish(loaded: LoadedTable, options: RunOptions) -> Published:
     table = loaded.table
     results = collect_results(loaded, options)
@@ -56,7 +67,8 @@ def publish(loaded: LoadedTable, options: RunOptions) -> Published:
         "Claims hold only when each difference is above zero beyond its 95 % interval (a "
         "stratified bootstrap over seeds and the paired episodes within them). Training "
         f"budget scale {options.budget_scale:g}; wall time is training plus evaluation, "
-        "summed over seeds, on this machine. Paper values from its Table 1."
+        "summed over seeds, on this machine. Paper values from its Table 1. "
+        f"{compute_spent(results)}"
     )
     stem = loaded.path.stem
     files = write_tables(options.out, stem, table.name, lines, checks, note)

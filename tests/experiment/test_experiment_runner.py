@@ -150,6 +150,14 @@ def test_command_writes_the_table_beside_the_paper(tmp_path: Path, capsys) -> No
         "T stochastic | Seeds | Train | Wall (min) |" in markdown
     )
     assert "| 1 | BT | 92.4365 | 13.2821 | - |" in markdown
+    units = [stored(out, row, seed) for row, seed, _ in DONE]
+    steps = sum(unit["trained_steps"] for unit in units)
+    hours = sum(unit["train_seconds"] + unit["eval_seconds"] for unit in units) / 3600
+    assert steps == 2 * 1000
+    assert (
+        f"In all, the 3 (row, seed) units done trained {steps:,} control steps and took "
+        f"{hours:.1f} hours of training and evaluation, summed over the units." in markdown
+    )
     for figure in ("training_1.png", "scores_1.png"):
         assert (out / "figures" / figure).read_bytes().startswith(b"\x89PNG")
 
