@@ -43,9 +43,9 @@ def action_space(name: str) -> ActionSpace | None:
 
 
 class SimWorld:
-    """``ScenarioWorld`` over a ``World``. It also measures
-    each copy's progress toward its current target: the straight-line distance before a
-    step minus the distance after it, to the target set when the step began."""
+    """``ScenarioWorld`` over a ``World``. It also measures each copy's progress toward its
+    current target: the straight-line distance before a step minus the distance after it, to
+    the target set when the step began."""
 
     def __init__(self, world: World) -> None:
         self.world = world
