@@ -43,7 +43,7 @@ def action_space(name: str) -> ActionSpace | None:
 
 
 class SimWorld:
-    """``ScenarioWorld`` over a ``World``. It also measures each copy's progress toward its
+    """``ScenarioWorld`` over a ``World``. It measures each copy's progress toward its
     current target: the straight-line distance before a step minus the distance after it, to
     the target set when the step began."""
 
@@ -269,35 +269,10 @@ class HoldGoal:
         return state.holding[copies, a] | ~state.visible[copies, b]
 
 
-class CompleteGoal:
-    """Done when every task the episode requires is done (the whole scenario)."""
+class _Untargeted:
+    """What a goal without a target does: aims at nothing, is never impossible, and has no
+    indices in the factory's table."""
 
-    __slots__ = ("world", "index", "row")
-
-    def __init__(self, world: World, index: int) -> None:
-        self.world, self.index = world, index
-        self.row = -1
-
-    def start(self) -> None:
-        return
-
-    def reached(self) -> bool:
-        return bool(self.world.state.succeeded[self.index])
-
-    def impossible(self) -> bool:
-        return False
-
-    def indices(self) -> tuple[int, int]:
-        return 0, 0
-
-    @staticmethod
-    def settled(
-        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
-    ) -> np.ndarray:
-        return state.succeeded[copies]
-
-
-class NoGoal:
     __slots__ = ("row",)
 
     def __init__(self) -> None:
@@ -306,14 +281,39 @@ class NoGoal:
     def start(self) -> None:
         return
 
-    def reached(self) -> bool:
-        return False
-
     def impossible(self) -> bool:
         return False
 
     def indices(self) -> tuple[int, int]:
         return 0, 0
+
+
+class CompleteGoal(_Untargeted):
+    """Done when every task the episode requires is done (the whole scenario)."""
+
+    __slots__ = ("world", "index")
+
+    def __init__(self, world: World, index: int) -> None:
+        super().__init__()
+        self.world, self.index = world, index
+
+    def reached(self) -> bool:
+        return bool(self.world.state.succeeded[self.index])
+
+    @staticmethod
+    def settled(
+        state: EpisodeState, copies: np.ndarray, a: np.ndarray, b: np.ndarray
+    ) -> np.ndarray:
+        return state.succeeded[copies]
+
+
+class NoGoal(_Untargeted):
+    """Never reached: the node runs until the episode ends or its ``max_steps``."""
+
+    __slots__ = ()
+
+    def reached(self) -> bool:
+        return False
 
     @staticmethod
     def settled(
