@@ -30,7 +30,11 @@ from ruamel.yaml import YAML
 
 ROOT = Path(__file__).resolve().parents[1]
 OWN_KEYS = ("action_repeat", "time_horizon")
-"""Keys of a brain itself; every other change goes to its ``hyperparameters``."""
+"""Keys of a brain itself; every other change goes to its ``hyperparameters``..."""
+NETWORK_KEYS = ("activation", "hidden_units", "num_layers")
+"""... except these, which go to its ``network_settings``..."""
+REWARD_KEYS = ("progress_reward",)
+"""... and these, to its ``rewards``."""
 
 SWEEPS: dict[str, dict[str, Any]] = {
     "navigator": {
@@ -54,6 +58,10 @@ SWEEPS: dict[str, dict[str, Any]] = {
             "repeat3_buffer2048": {"num_epoch": 3, "action_repeat": 3, "buffer_size": 2048,
                                    "batch_size": 128},
             "repeat3_epoch8": {"num_epoch": 8, "action_repeat": 3},
+            "repeat3_epoch8_tanh": {"num_epoch": 8, "action_repeat": 3, "activation": "tanh"},
+            "repeat3_epoch8_beta2e-2": {"num_epoch": 8, "action_repeat": 3, "beta": 2.0e-2},
+            "repeat3_epoch8_progress": {"num_epoch": 8, "action_repeat": 3,
+                                        "progress_reward": 0.1},
             "epoch10_batch128": {"num_epoch": 10, "action_repeat": 1, "batch_size": 128},
             "sb3_sizes": {"num_epoch": 10, "action_repeat": 1, "batch_size": 64,
                           "buffer_size": 2048},
@@ -79,7 +87,14 @@ def variant_tree(sweep: dict[str, Any], name: str, out: Path) -> Path:
     brain = doc["brains"][sweep["brain"]]
     brain["max_steps"] = sweep["steps"]
     for key, value in sweep["variants"][name].items():
-        (brain if key in OWN_KEYS else brain["hyperparameters"])[key] = value
+        if key in OWN_KEYS:
+            brain[key] = value
+        elif key in NETWORK_KEYS:
+            brain["network_settings"][key] = value
+        elif key in REWARD_KEYS:
+            brain["rewards"][key] = value
+        else:
+            brain["hyperparameters"][key] = value
     path = out / "trees" / f"{name}.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w") as file:

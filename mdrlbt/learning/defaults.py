@@ -33,7 +33,8 @@ the runs):
   a few percent of its episodes: a fire_rescue_2 tree whose first node fetches the
   extinguisher then learned nothing for 600k steps on one seed of three. The sum over an
   option telescopes to the distance it closed, so what the node is best at stays the
-  same: getting to its target.
+  same: getting to its target. The option nodes above it do not count it (their
+  reward would grow with the length of the routes they choose).
 """
 
 from __future__ import annotations

@@ -8,7 +8,8 @@ control steps (the learner discounts by ``gamma**k``) whose reward is equation (
 
     r_i = f1(T_i) + f2(G_i)   for a normal child:   f1(T) = time_reward * T (seconds),
                                                      f2 = success_value or failure_value
-    r_i = f1(T_i) + R_i       for a learning child: R_i its learning nodes' reward meanwhile
+    r_i = f1(T_i) + R_i       for a learning child: R_i its learning nodes' reward meanwhile,
+                                                     less their progress reward
 
 times ``reward_scale`` (equation 12's normalization, a constant so targets stay stationary).
 With ``reward_mode="discounted"`` both terms are discounted step by step within the child's

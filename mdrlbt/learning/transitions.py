@@ -94,6 +94,9 @@ class OpenTransitions:
         self._onsets = np.zeros((slots, len(SIGNALS)), dtype=np.float64)
         used = self.event_reward.any(axis=0)
         self._event_columns = [int(c) for c in np.flatnonzero(used[1:]) + 1]
+        progress = SIGNALS.index("progress")
+        self._progress_column = progress if used[progress] else None
+        self._shaping = np.zeros(slots, dtype=np.float64)
 
     def start(
         self,
@@ -130,8 +133,11 @@ class OpenTransitions:
         """One control step passed: count it for every open transition and add each open
         slot's per-step rewards: the per-step cost and, for each signal of ``SIGNALS``, what
         its copy had of it in this step (``onsets``, one row per copy) times the slot's
-        reward for it. Returns every slot's reward of the step (0 for a slot without an open
-        transition)."""
+        reward for it. Returns what option nodes above the slots count of it: every slot's
+        reward of the step less its progress reward (0 for a slot without an open
+        transition). Progress shapes a node's own learning toward its target, and over a
+        node's run it sums to the distance the node closed; in an option's reward it would
+        pay the option for the length of the routes it chooses."""
         self.pass_step()
         reward, per_slot = self._reward, self._onsets
         np.take(onsets, self.slot_copy, axis=0, out=per_slot)
@@ -143,7 +149,10 @@ class OpenTransitions:
         reward += self.per_step
         reward *= self.open
         self.rewards += reward
-        return reward
+        if self._progress_column is None:
+            return reward
+        np.multiply(per_slot[:, self._progress_column], self.open, out=self._shaping)
+        return reward - self._shaping
 
     def end_option(self, slot: int) -> None:
         """The slot's option is over: its return counts towards the mean."""
@@ -238,8 +247,8 @@ class StagedTransitions(TransitionStore):
 
 
 class RewardLedger:
-    """Reward earned by the learning action nodes of each copy since its episode began
-    (``earned``, read by option nodes)."""
+    """Reward earned by the learning action nodes of each copy since its episode began, less
+    their progress reward (``earned``, read by option nodes: see ``OpenTransitions.earn``)."""
 
     def __init__(self, n_envs: int) -> None:
         self.earned = np.zeros(n_envs, dtype=np.float64)

@@ -26,6 +26,7 @@ from mdrlbt.bt.timing import Timeout
 from mdrlbt.learning.action_node import Learn
 from mdrlbt.learning.brain_specs import BrainKind
 from mdrlbt.learning.option_node import LearningFallback, LearningSequence
+from mdrlbt.learning.transitions import SIGNALS
 from mdrlbt.rl.transitions import ActionSpace
 
 MOVE4 = ActionSpace(True, 4)
@@ -225,3 +226,41 @@ def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_the
         pass
     # three steps at -1 each (discounted 1, .5, .25), then the success bonus at the third
     assert run.brains["planner"].learner.column("rewards").tolist() == [-1.75 + 0.25 * 8.0]
+
+
+class ProgressingPointWorld(PointWorld):
+    """A ``PointWorld`` whose copies move half a metre toward their targets every step."""
+
+    def signal_totals(self) -> np.ndarray:
+        counts = super().signal_totals()
+        counts[:, SIGNALS.index("progress")] = 0.5 * self.time
+        return counts
+
+
+def test_an_option_counts_its_learning_child_s_rewards_but_not_its_progress_reward() -> None:
+    world = ProgressingPointWorld(1, seed=4, speed=0.01)
+    navigator = settings("ppo", buffer_size=512, batch_size=128)
+    planner = settings("ppo", buffer_size=512, batch_size=128)
+    learn = Spec(
+        Learn,
+        {"brain": "nav", "goal": "reach", "success_reward": 8.0, "progress_reward": 2.0},
+    )
+    tree = Spec(LearningSequence, {"brain": "planner"}, [learn])
+    run = session(
+        world,
+        tree,
+        {
+            "nav": (navigator, BrainKind.ACTION, MOVE4),
+            "planner": (planner, BrainKind.OPTION, ActionSpace(True, 1)),
+        },
+        {"nav": ArrayObserver(world.obs), "planner": ArrayObserver(world.obs)},
+        goal=lambda predicate, target, copy: ReachedAfter(world, 3.0),
+        learners=recording(),
+        reward_defaults=lambda goal: {"step_penalty": -1.0},
+    )
+    while run.loop.step() is None:
+        pass
+    # the navigator learns from -1 and +1 of progress (2 per metre, half a metre) per step
+    # and the success bonus at the third; the planner counts the -1s and the bonus only
+    assert run.brains["nav"].learner.column("rewards").tolist() == [0.0, 0.0, 8.0]
+    assert run.brains["planner"].learner.column("rewards").tolist() == [-3.0 + 8.0]
