@@ -204,18 +204,21 @@ def test_discounted_reward_mode_discounts_the_time_reward_within_each_child() ->
     assert learner.column("rewards").tolist() == pytest.approx(expected, rel=1e-6)
 
 
-def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_they_came() -> None:
-    world = PointWorld(1, seed=4, speed=0.01)
+def one_learning_child_session(world: PointWorld, learn: dict, option: dict, **planner):
+    """An option over one ``Learn`` child that reaches its goal at its third step, each
+    step costing 1, run until the episode ends."""
     navigator = settings("ppo", buffer_size=512, batch_size=128)
-    planner = settings("ppo", buffer_size=512, batch_size=128, gamma=0.5)
-    learn = Spec(Learn, {"brain": "nav", "goal": "reach", "success_reward": 8.0})
-    tree = Spec(LearningSequence, {"brain": "planner", "reward_mode": "discounted"}, [learn])
+    child = Spec(Learn, {"brain": "nav", "goal": "reach", **learn})
     run = session(
         world,
-        tree,
+        Spec(LearningSequence, {"brain": "planner", **option}, [child]),
         {
             "nav": (navigator, BrainKind.ACTION, MOVE4),
-            "planner": (planner, BrainKind.OPTION, ActionSpace(True, 1)),
+            "planner": (
+                settings("ppo", buffer_size=512, batch_size=128, **planner),
+                BrainKind.OPTION,
+                ActionSpace(True, 1),
+            ),
         },
         {"nav": ArrayObserver(world.obs), "planner": ArrayObserver(world.obs)},
         goal=lambda predicate, target, copy: ReachedAfter(world, 3.0),
@@ -224,6 +227,14 @@ def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_the
     )
     while run.loop.step() is None:
         pass
+    return run
+
+
+def test_discounted_reward_mode_discounts_a_learning_child_s_rewards_by_when_they_came() -> None:
+    world = PointWorld(1, seed=4, speed=0.01)
+    run = one_learning_child_session(
+        world, {"success_reward": 8.0}, {"reward_mode": "discounted"}, gamma=0.5
+    )
     # three steps at -1 each (discounted 1, .5, .25), then the success bonus at the third
     assert run.brains["planner"].learner.column("rewards").tolist() == [-1.75 + 0.25 * 8.0]
 
@@ -239,27 +250,7 @@ class ProgressingPointWorld(PointWorld):
 
 def test_an_option_counts_its_learning_child_s_rewards_but_not_its_progress_reward() -> None:
     world = ProgressingPointWorld(1, seed=4, speed=0.01)
-    navigator = settings("ppo", buffer_size=512, batch_size=128)
-    planner = settings("ppo", buffer_size=512, batch_size=128)
-    learn = Spec(
-        Learn,
-        {"brain": "nav", "goal": "reach", "success_reward": 8.0, "progress_reward": 2.0},
-    )
-    tree = Spec(LearningSequence, {"brain": "planner"}, [learn])
-    run = session(
-        world,
-        tree,
-        {
-            "nav": (navigator, BrainKind.ACTION, MOVE4),
-            "planner": (planner, BrainKind.OPTION, ActionSpace(True, 1)),
-        },
-        {"nav": ArrayObserver(world.obs), "planner": ArrayObserver(world.obs)},
-        goal=lambda predicate, target, copy: ReachedAfter(world, 3.0),
-        learners=recording(),
-        reward_defaults=lambda goal: {"step_penalty": -1.0},
-    )
-    while run.loop.step() is None:
-        pass
+    run = one_learning_child_session(world, {"success_reward": 8.0, "progress_reward": 2.0}, {})
     # the navigator learns from -1 and +1 of progress (2 per metre, half a metre) per step
     # and the success bonus at the third; the planner counts the -1s and the bonus only
     assert run.brains["nav"].learner.column("rewards").tolist() == [0.0, 0.0, 8.0]
