@@ -10,7 +10,9 @@
 #   matter on the frictionless floor (the agent drifts after thrusting);
 # - reward: +1 on reaching the object; a small cost per step (-0.001) prefers short routes
 #   and a wall cost (-0.05) weighs a contact (1 point of score) a little above its share of
-#   a task's +1 (33 points), so the policy keeps off the walls;
+#   a task's +1 (33 points), so the policy keeps off the walls; and the default progress
+#   reward (0.1 per metre closed on the object): without it the navigator learned to turn
+#   toward an object beside or behind it on 4 seeds of 6 within 300k steps, with it on 5;
 # - PPO: the tool's navigator defaults (4096-decision buffers of 32 copies, 256-sample
 #   batches, entropy bonus 0.01, twice ML-Agents'), with 8 epochs instead of 3 and each
 #   decision held 3 control steps (`action_repeat`, as the SAC rows). Trained for 300k steps
@@ -28,7 +30,8 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4                # forward, backward, turn left, turn right
-    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
+    # no `rewards:`: the nodes earn the default progress reward, 0.1 per metre closed on
+    # their object (option nodes above them do not count it); see the README's exp1 note
     hyperparameters:
       batch_size: 256
       buffer_size: 4096
