@@ -226,7 +226,7 @@ def prepare(
     doc = load_document(str(tree))
     blueprint = compile_tree(doc, learning_registry())
     scenario = _check(doc, checks, Path(task_file) if task_file is not None else None)
-    sim = SimWorld(World(scenario, n_envs, seed=seed))
+    sim = SimWorld(World(scenario, n_envs, seed=seed), measures_progress=isinstance(mode, Learning))
     specs = brain_specs(doc, blueprint, sim)
     too_large = _too_large(doc, specs, n_envs)
     if too_large:

@@ -47,8 +47,11 @@ class SimWorld:
     current target: the straight-line distance before a step minus the distance after it, to
     the target set when the step began."""
 
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, measures_progress: bool = True) -> None:
         self.world = world
+        self.measures_progress = measures_progress
+        """Whether steps measure the progress of ``signal_totals``: only learning reads it
+        (evaluations and recordings count the events alone), so it stays 0 without."""
         self.n_envs = world.n_envs
         self.decision_seconds = float(world.scene.decision_seconds)
         self.time_limit = float(world.config.time_limit)
@@ -73,6 +76,9 @@ class SimWorld:
         return self.world.state
 
     def step(self) -> None:
+        if not self.measures_progress:
+            self.world.step()
+            return
         before = self._target_distance()
         self.world.step()
         self._progress += before - self._target_distance()

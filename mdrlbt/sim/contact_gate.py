@@ -75,6 +75,10 @@ class ContactGate:
         self.reach = agent_reach(model, agent_body) + ACCELERATION_MARGIN
         self._flags: npt.NDArray[np.int32] | None = None
         self._all_on = np.ones(batch.nsim, dtype=bool)
+        self._gap: npt.NDArray[np.float64] | None = None
+        """Each agent's distance to the nearest wall when the decision began (None: unknown,
+        the gate is off)."""
+        self._travel = np.zeros(batch.nsim)
         if self.enabled:
             base = int(model.opt.disableflags)
             skip = int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -89,17 +93,26 @@ class ContactGate:
         flags = self._flags
         if flags is None:
             return
-        gap = self.walls.distance(agent_xy).min(axis=1)
-        travel = np.hypot(velocity[:, 0], velocity[:, 1])
+        self._gap = gap = self.walls.distance(agent_xy).min(axis=1)
+        travel = self._travel
+        np.hypot(velocity[:, 0], velocity[:, 1], out=travel)
         travel *= self.decision_seconds
-        travel += self.reach
-        np.copyto(flags, np.where(gap <= travel, self._on, self._off))
+        np.copyto(flags, np.where(gap <= travel + self.reach, self._on, self._off))
+
+    def may_come_within(self, distance: float) -> npt.NDArray[np.bool_] | None:
+        """Which copies' agents may be within ``distance`` of a wall when this decision ends
+        (a superset, by the same bound on travel as the flags); None when unknown (the gate
+        is off: every copy may)."""
+        if self._gap is None:
+            return None
+        return self._gap <= self._travel + (distance + ACCELERATION_MARGIN)
 
     def keep_on(self) -> None:
         """Step every copy with contacts from now on (as without the gate)."""
         if self._flags is not None:
             self._flags[:] = self._on
             self._flags = None
+            self._gap = None
 
     def contacts_on(self) -> npt.NDArray[np.bool_]:
         """Which copies step with contacts in the coming decision (all when disabled)."""

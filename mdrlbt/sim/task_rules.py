@@ -194,9 +194,15 @@ def _onsets(state: EpisodeState, kind: int, now: BoolArray) -> npt.NDArray[np.in
     return new
 
 
-def apply_rules(context: RuleContext, state: EpisodeState, agent_xy: np.ndarray) -> None:
+def apply_rules(
+    context: RuleContext,
+    state: EpisodeState,
+    agent_xy: np.ndarray,
+    near_walls: BoolArray | None = None,
+) -> None:
     """Advance every unfinished copy by one decision: pick-ups, tasks, violations, walls,
-    termination; writes ``state.reward`` for this decision."""
+    termination; writes ``state.reward`` for this decision. ``near_walls``: the copies that
+    may touch a wall (the others are not measured), None: every copy may."""
     rules, config = context.rules, context.config
     reward_spec = config.reward
     active = ~state.finished
@@ -229,20 +235,26 @@ def apply_rules(context: RuleContext, state: EpisodeState, agent_xy: np.ndarray)
     state.done |= completed
     state.visible[:, rules.task_object] &= ~completed
 
-    onsets = [np.zeros(state.n, dtype=np.int64)] * len(VIOLATIONS)
+    violation_onsets = np.zeros((state.n, len(VIOLATIONS)), dtype=np.int64)
     if context.needs_items:
         needs_missing = rules.task_needs_item & ~fitting_held & ~state.done
         near = state.visible[:, rules.task_object] & active[:, None]
         near &= distance[:, rules.task_object] <= config.rules.hazard_radius
         holding_any = state.holding.any(axis=1)[:, None]
-        onsets[HAZARD] = _onsets(state, HAZARD, near & needs_missing)
-        onsets[WRONG_ITEM] = _onsets(state, WRONG_ITEM, reached & needs_missing & holding_any)
+        violation_onsets[:, HAZARD] = _onsets(state, HAZARD, near & needs_missing)
+        wrong = reached & needs_missing & holding_any
+        violation_onsets[:, WRONG_ITEM] = _onsets(state, WRONG_ITEM, wrong)
     if context.staged:
-        onsets[ORDER] = _onsets(state, ORDER, reached & ~is_open & pending)
-    violation_onsets = np.stack(onsets, axis=1)
+        violation_onsets[:, ORDER] = _onsets(state, ORDER, reached & ~is_open & pending)
 
-    touching = context.walls.distance(agent_xy).min(axis=1, initial=np.inf)
-    touching = (touching <= context.touch_distance) & active
+    if near_walls is None:
+        gap = context.walls.distance(agent_xy).min(axis=1, initial=np.inf)
+        touching = (gap <= context.touch_distance) & active
+    else:
+        touching = near_walls & active
+        near = np.flatnonzero(touching)
+        gap = context.walls.distance(agent_xy[near]).min(axis=1, initial=np.inf)
+        touching[near] = gap <= context.touch_distance
     wall_onsets = touching & ~state.wall_touching
     state.wall_touching[:] = touching
     state.wall_contacts += wall_onsets

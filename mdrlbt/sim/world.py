@@ -295,7 +295,8 @@ class World:
         if self.movers.any:
             turns = self._motion_noise.normal(self._copies, len(self.movers.index))
             self.movers.step(self.state, self.agent_xy, turns)
-        apply_rules(self.context, self.state, self.agent_xy)
+        near_walls = self.contact_gate.may_come_within(self.context.touch_distance)
+        apply_rules(self.context, self.state, self.agent_xy, near_walls)
         self._sync_mocap()
         self.version += 1
 

@@ -33,6 +33,7 @@ def test_gated_and_ungated_worlds_step_bit_identically(scenario: str) -> None:
     np.testing.assert_array_equal(gated.batch.bind("qpos"), plain.batch.bind("qpos"))
     np.testing.assert_array_equal(gated.batch.bind("qvel"), plain.batch.bind("qvel"))
     np.testing.assert_array_equal(gated.state.wall_contacts, plain.state.wall_contacts)
+    np.testing.assert_array_equal(gated.state.episode_return, plain.state.episode_return)
 
 
 SCENE = """
