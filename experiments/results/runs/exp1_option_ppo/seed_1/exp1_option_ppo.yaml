@@ -10,7 +10,8 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4
-    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
+    # no `rewards:`: the nodes earn the default progress reward, 0.1 per metre closed on
+    # their object (option nodes above them do not count it); see the README's exp1 note
     hyperparameters:
       batch_size: 256
       buffer_size: 4096
