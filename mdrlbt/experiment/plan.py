@@ -10,7 +10,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from mdrlbt.compiler.scenario_checks import scenario_task_file
 from mdrlbt.dsl.diagnostics import Diagnostic, DiagnosticError, SourcePos
+from mdrlbt.dsl.loader import load_document
 from mdrlbt.dsl.names import choices_hint
 from mdrlbt.experiment.table import Row
 from mdrlbt.experiment.table_loader import LoadedTable
@@ -70,6 +72,17 @@ def run_order(loaded: LoadedTable, only: Sequence[str]) -> list[Row]:
 
 def file_digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def scenario_digest(tree: Path) -> str:
+    """SHA-256 over the files of the scenario ``tree`` names (its task file's folder, each
+    file's path and bytes in path order): a changed scene or task file changes results."""
+    folder = scenario_task_file(load_document(str(tree))).parent
+    digest = hashlib.sha256()
+    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+        digest.update(path.relative_to(folder).as_posix().encode() + b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    return digest.hexdigest()
 
 
 @dataclass(frozen=True)
@@ -142,6 +155,7 @@ def unit_config(
         "row": row.id,
         "tree": row.tree,
         "tree_sha256": file_digest(loaded.tree_path(row)),
+        "scenario_sha256": scenario_digest(loaded.tree_path(row)),
         "steps": budget(row, options.budget_scale),
         "seed": unit.seed,
         "episodes": episodes,

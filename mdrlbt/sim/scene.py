@@ -72,6 +72,19 @@ def compile_scene_file(path: str) -> mujoco.MjModel:
         ) from None
 
 
+def frictionless_contacts_normal_only(model: mujoco.MjModel) -> None:
+    """Geoms (and explicit contact pairs) without any friction make contacts of the normal
+    force alone (``condim`` 1). With friction 0 MuJoCo's friction pyramid (``condim`` 3, 4
+    or 6) is degenerate: its edges coincide up to MuJoCo's smallest friction (1e-5), and an
+    agent pressed into a corner of the fire_rescue arenas was launched at 36 km/s in one
+    step. Without friction the two are the same contact, so a scene written with the
+    default ``condim`` simulates as it means to. A pair's ``condim`` is the larger of its
+    geoms', so a geom with friction keeps its friction against a frictionless one."""
+    model.geom_condim[~model.geom_friction.any(axis=1)] = 1
+    if model.npair:
+        model.pair_dim[~model.pair_friction.any(axis=1)] = 1
+
+
 def _body_names(model: mujoco.MjModel) -> list[str]:
     return [model.body(i).name for i in range(model.nbody) if model.body(i).name]
 
@@ -246,6 +259,7 @@ def build_scene(loaded: LoadedTask) -> Scene:
         raise DiagnosticError(text_problems)
     path = str(scene_path(loaded))
     model = compile_scene_file(path)
+    frictionless_contacts_normal_only(model)
     problems: list[Diagnostic] = []
     timestep = timestep_problem(float(model.opt.timestep), SourcePos(path, 1, 1))
     if timestep is not None:

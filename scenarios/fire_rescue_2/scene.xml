@@ -5,7 +5,10 @@
 <mujoco model="fire_rescue_2">
   <option timestep="0.02" integrator="implicitfast" gravity="0 0 -9.81"/>
   <default>
-    <geom contype="0" conaffinity="0" friction="0 0 0"/>
+    <!-- condim 1: frictionless contacts carry the normal force only. With the default
+         condim 3 MuJoCo builds a friction pyramid, which is degenerate at friction 0:
+         an agent pressed into a corner was launched at thousands of m/s. -->
+    <geom contype="0" conaffinity="0" friction="0 0 0" condim="1"/>
     <default class="wall">
       <geom type="box" group="1" contype="1" conaffinity="1" rgba="0.55 0.55 0.6 1"/>
     </default>

@@ -186,3 +186,19 @@ def test_a_row_started_from_a_trained_row_is_evaluated_seed_by_seed(tmp_path: Pa
         ):
             for key in ("greedy_scores", "greedy_times", "stochastic_times"):
                 np.testing.assert_array_equal(copy[key], source[key])
+
+
+def test_a_changed_scene_makes_the_rows_on_it_run_again(tmp_path: Path) -> None:
+    shutil.copytree(TREES.parent / "scenarios" / "fire_rescue_1", tmp_path / "arena")
+    tree = (
+        (TREES / "exp1_bt.yaml").read_text().replace("scenario: fire_rescue_1", "scenario: ./arena")
+    )
+    (tmp_path / "bt.yaml").write_text(tree)
+    table = tmp_path / "table.yaml"
+    table.write_text(TABLE.split("  - {{id: tiny_ppo")[0].format(bt="bt.yaml", extra=""))
+    out = tmp_path / "out"
+    assert outcomes(table, out) == [("plain_bt", 3, "done")]
+    assert outcomes(table, out) == [("plain_bt", 3, "kept")]
+    scene = tmp_path / "arena" / "scene.xml"
+    scene.write_text(scene.read_text().replace('timestep="0.02"', 'timestep="0.01"'))
+    assert outcomes(table, out) == [("plain_bt", 3, "done")]
