@@ -224,7 +224,7 @@ def test_a_non_finite_number_anywhere_in_the_scene_is_refused(tmp_path: Path) ->
     expected = [
         f"{scene}:6:62: error: <option> gravity='0 0 -1e999' holds a number that is not finite "
         "(write finite numbers: MuJoCo would simulate nan)",
-        f"{scene}:37:43: error: <body> pos='-4 nan 0.3' holds a number that is not finite "
+        f"{scene}:40:43: error: <body> pos='-4 nan 0.3' holds a number that is not finite "
         "(write finite numbers: MuJoCo would simulate nan)",
     ]
     assert [str(d) for d in scenario_checks(load_document(str(tree)))] == expected
@@ -281,7 +281,7 @@ def test_the_files_a_scene_includes_are_checked_too(tmp_path: Path) -> None:
     with pytest.raises(DiagnosticError) as raised:
         World(folder, n_envs=1)
     assert _diagnostics(raised) == [
-        f"{scene}:17:18: error: <include> file 'zero' is not a regular file (looked for "
+        f"{scene}:20:18: error: <include> file 'zero' is not a regular file (looked for "
         f"{folder / 'zero'})",
         f"{folder / 'parts.xml'}:2:21: error: option timestep must be a finite number of "
         "seconds above 0, got 'inf' (e.g. <option timestep=\"0.02\"/>)",
