@@ -5,6 +5,7 @@ whether a finished unit's result can be kept (``unit_config``)."""
 from __future__ import annotations
 
 import hashlib
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,10 +79,16 @@ def scenario_digest(tree: Path) -> str:
     """SHA-256 over the files of the scenario ``tree`` names (its task file's folder, each
     file's path and bytes in path order): a changed scene or task file changes results."""
     folder = scenario_task_file(load_document(str(tree))).parent
+    files = [
+        Path(top, name)
+        for top, _, names in os.walk(folder)  # symlinked folders are not walked into
+        for name in names
+    ]
     digest = hashlib.sha256()
-    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+    for path in sorted(f for f in files if f.is_file()):  # regular files (no FIFO, no device)
         digest.update(path.relative_to(folder).as_posix().encode() + b"\0")
-        digest.update(hashlib.sha256(path.read_bytes()).digest())
+        with path.open("rb") as handle:
+            digest.update(hashlib.file_digest(handle, "sha256").digest())
     return digest.hexdigest()
 
 
