@@ -18,8 +18,7 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4
-    # no `rewards:`: the nodes earn the default progress reward, 0.1 per metre closed on
-    # their object (option nodes above them do not count it); see the README's exp1 note
+    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
     network_settings: {hidden_units: 128, num_layers: 2, normalize: true}
     action_repeat: 3              # each decision held 3 control steps (0.3 s), as BT_ppo trained
     init_from: /work/main/experiments/results/runs/exp1_bt_ppo/seed_1

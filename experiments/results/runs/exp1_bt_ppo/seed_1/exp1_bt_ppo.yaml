@@ -10,15 +10,15 @@
 #   matter on the frictionless floor (the agent drifts after thrusting);
 # - reward: +1 on reaching the object; a small cost per step (-0.001) prefers short routes
 #   and a wall cost (-0.05) weighs a contact (1 point of score) a little above its share of
-#   a task's +1 (33 points), so the policy keeps off the walls; and the default progress
-#   reward (0.1 per metre closed on the object): without it the navigator learned to turn
-#   toward an object beside or behind it on 4 seeds of 6 within 300k steps, with it on 5;
+#   a task's +1 (33 points), so the policy keeps off the walls;
 # - PPO: the tool's navigator defaults (4096-decision buffers of 32 copies, 256-sample
 #   batches, entropy bonus 0.01, twice ML-Agents'), with 8 epochs instead of 3 and each
 #   decision held 3 control steps (`action_repeat`, as the SAC rows). Trained for 300k steps
 #   (the Option_sac row's budget), the defaults reached 41, 79, 46, 42, 26 and 45 on seeds
 #   10-15 (greedy, 500 episodes): most seeds settle into rocking back and forth when the
-#   object is behind. These settings reached 94, 99, 67, 95, 98 and 99;
+#   object is behind. These settings reached 94, 99, 67, 95, 98 and 99 (measured before
+#   the scenes' frictionless contacts were fixed: an agent backing into a corner could be
+#   launched out of the arena; since, 97, 99, 99, 93, 94 and 98);
 # - learning rate, entropy and clipping decay linearly to 0 over max_steps, so the policy
 #   settles by the end of the budget;
 # - max_steps is also the run's default budget (`mdrlbt train` trains until it).
@@ -30,8 +30,7 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4                # forward, backward, turn left, turn right
-    # no `rewards:`: the nodes earn the default progress reward, 0.1 per metre closed on
-    # their object (option nodes above them do not count it); see the README's exp1 note
+    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
     hyperparameters:
       batch_size: 256
       buffer_size: 4096

@@ -10,8 +10,7 @@ brains:
     algorithm: ppo
     observations: [rays, target, self]
     actions: move4
-    # no `rewards:`: the nodes earn the default progress reward, 0.1 per metre closed on
-    # their object (option nodes above them do not count it); see the README's exp1 note
+    rewards: {progress_reward: 0.0}   # as in Table 1: flat agents have no target to progress to
     hyperparameters:
       batch_size: 256
       buffer_size: 4096
