@@ -4,9 +4,9 @@
     python experiments/sweep_brain.py flat [VARIANT ...] [--seeds 10,11,12] [--out DIR]
 
 A sweep names a tree, the brain it varies, a budget (the brain's ``max_steps``, so its
-schedules decay over it as a Table 1 row's do), changes every variant starts from
-(``base``) and its variants: changes to the brain's ``hyperparameters``, to its own keys
-(``action_repeat``, ``time_horizon``), its ``network_settings`` or its ``rewards``. Each
+schedules decay over it as a Table 1 row's do) and its variants: changes to the brain's
+``hyperparameters``, to its own keys (``action_repeat``, ``time_horizon``), its
+``network_settings`` or its ``rewards``. Each
 (variant, seed) is ``mdrlbt train`` into ``OUT/runs/VARIANT_sSEED`` then ``mdrlbt eval RUN
 --episodes 500 --json``; a finished pair is kept, so a sweep resumes. Prints each variant's
 greedy score per seed and their mean. Seeds other than Table 1's (0-2) keep the table's own
@@ -42,7 +42,6 @@ SWEEPS: dict[str, dict[str, Any]] = {
         "tree": "trees/exp1_bt_ppo.yaml",
         "brain": "navigator",
         "steps": 300_000,
-        "base": {"progress_reward": 0.0},  # the paper's node rewards, unless a variant says
         "variants": {
             "defaults": {"num_epoch": 3, "action_repeat": 1},
             "epoch8": {"num_epoch": 8, "action_repeat": 1},
@@ -63,7 +62,7 @@ SWEEPS: dict[str, dict[str, Any]] = {
             "repeat3_epoch8_tanh": {"num_epoch": 8, "action_repeat": 3, "activation": "tanh"},
             "repeat3_epoch8_beta2e-2": {"num_epoch": 8, "action_repeat": 3, "beta": 2.0e-2},
             "repeat3_epoch8_progress": {"num_epoch": 8, "action_repeat": 3,
-                                        "progress_reward": 0.1},  # the default (the tree's)
+                                        "progress_reward": 0.1},  # the default's value
             "epoch10_batch128": {"num_epoch": 10, "action_repeat": 1, "batch_size": 128},
             "sb3_sizes": {"num_epoch": 10, "action_repeat": 1, "batch_size": 64,
                           "buffer_size": 2048},
@@ -88,13 +87,13 @@ def variant_tree(sweep: dict[str, Any], name: str, out: Path) -> Path:
     doc = yaml.load((ROOT / sweep["tree"]).read_text())
     brain = doc["brains"][sweep["brain"]]
     brain["max_steps"] = sweep["steps"]
-    for key, value in {**sweep.get("base", {}), **sweep["variants"][name]}.items():
+    for key, value in sweep["variants"][name].items():
         if key in OWN_KEYS:
             brain[key] = value
         elif key in NETWORK_KEYS:
             brain["network_settings"][key] = value
         elif key in REWARD_KEYS:
-            brain.setdefault("rewards", {})[key] = value
+            brain["rewards"][key] = value
         else:
             brain["hyperparameters"][key] = value
     path = out / "trees" / f"{name}.yaml"

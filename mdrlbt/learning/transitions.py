@@ -98,6 +98,11 @@ class OpenTransitions:
         self._progress_column = progress if used[progress] else None
         self._shaping = np.zeros(slots, dtype=np.float64)
 
+    @property
+    def earns_progress(self) -> bool:
+        """Whether some slot's node is rewarded for progress toward its target."""
+        return self._progress_column is not None
+
     def start(
         self,
         slots: np.ndarray,

@@ -226,7 +226,7 @@ def prepare(
     doc = load_document(str(tree))
     blueprint = compile_tree(doc, learning_registry())
     scenario = _check(doc, checks, Path(task_file) if task_file is not None else None)
-    sim = SimWorld(World(scenario, n_envs, seed=seed), measures_progress=isinstance(mode, Learning))
+    sim = SimWorld(World(scenario, n_envs, seed=seed))
     specs = brain_specs(doc, blueprint, sim)
     too_large = _too_large(doc, specs, n_envs)
     if too_large:
@@ -240,6 +240,10 @@ def prepare(
     except ValueError as error:
         raise DiagnosticError([Diagnostic(doc.pos, str(error), "", "learning.attach")]) from None
     run.budget = budget
+    # progress is read only by the brains that learn from it: measure it for them alone
+    sim.measures_progress = isinstance(mode, Learning) and any(
+        brain.transitions.earns_progress for brain in run.brains.values()
+    )
     if isinstance(mode, Acting):
         _act_from(run, mode)
     return run

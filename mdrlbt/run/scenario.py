@@ -47,11 +47,12 @@ class SimWorld:
     current target: the straight-line distance before a step minus the distance after it, to
     the target set when the step began."""
 
-    def __init__(self, world: World, measures_progress: bool = True) -> None:
+    def __init__(self, world: World) -> None:
         self.world = world
-        self.measures_progress = measures_progress
-        """Whether steps measure the progress of ``signal_totals``: only learning reads it
-        (evaluations and recordings count the events alone), so it stays 0 without."""
+        self.measures_progress = True
+        """Whether steps measure the progress of ``signal_totals`` (it stays 0 without):
+        ``prepare`` turns it off unless a learning brain is rewarded for it, since nothing
+        else reads it (evaluations and recordings count the events alone)."""
         self.n_envs = world.n_envs
         self.decision_seconds = float(world.scene.decision_seconds)
         self.time_limit = float(world.config.time_limit)

@@ -247,14 +247,10 @@ def apply_rules(
     if context.staged:
         violation_onsets[:, ORDER] = _onsets(state, ORDER, reached & ~is_open & pending)
 
-    if near_walls is None:
-        gap = context.walls.distance(agent_xy).min(axis=1, initial=np.inf)
-        touching = (gap <= context.touch_distance) & active
-    else:
-        touching = near_walls & active
-        near = np.flatnonzero(touching)
-        gap = context.walls.distance(agent_xy[near]).min(axis=1, initial=np.inf)
-        touching[near] = gap <= context.touch_distance
+    touching = active.copy() if near_walls is None else near_walls & active
+    near = np.flatnonzero(touching)
+    gap = context.walls.distance(agent_xy[near]).min(axis=1, initial=np.inf)
+    touching[near] = gap <= context.touch_distance
     wall_onsets = touching & ~state.wall_touching
     state.wall_touching[:] = touching
     state.wall_contacts += wall_onsets

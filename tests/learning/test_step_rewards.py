@@ -153,3 +153,13 @@ def test_progress_is_the_distance_closed_toward_the_target_set_when_the_step_beg
     assert progress[0] != 0.0 and progress[1] == 0.0
     sim.reset(np.array([0]))
     assert sim.signal_totals()[0, 4] == 0.0  # counted per episode
+
+
+def test_progress_is_measured_only_for_a_brain_rewarded_for_it(tmp_path: Path) -> None:
+    from mdrlbt.run.prepare import prepare
+
+    paper = (TREES / "exp1_bt_ppo.yaml").read_text()
+    shaped = tmp_path / "shaped.yaml"
+    shaped.write_text(paper.replace("progress_reward: 0.0", "progress_reward: 0.1"))
+    assert prepare(shaped, 2, seed=0).sim.measures_progress
+    assert not prepare(TREES / "exp1_bt_ppo.yaml", 2, seed=0).sim.measures_progress
