@@ -41,7 +41,11 @@ import mdrlbt  # noqa: E402
 PACKAGE = Path(mdrlbt.__file__).resolve().parent
 ROOT = Path(__file__).resolve().parents[1]
 WARM_UP = 60
-STARTS = {("mdrlbt.learning.action_node", "tick"), ("mdrlbt.learning.parking", "wake")}
+STARTS = {
+    ("mdrlbt.learning.action_node", "tick"),
+    ("mdrlbt.learning.brains", "wake"),
+    ("mdrlbt.learning.parking", "wake"),  # the layout before ParkedSlots joined the brains
+}
 """Where a decision starts: a Learn node's tick, or the renewal of a parked Learn's request."""
 WORLD = ("mdrlbt.sim.world",)
 ACTION_REPEAT = 3

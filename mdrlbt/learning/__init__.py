@@ -6,8 +6,8 @@
 - how they attach to brains and to the world (``attachment``: goals, observers, the reward
   ledger, one ``CopyLearning`` per copy);
 - the brains: what one is built from (``brain_specs``, defaults by role in ``defaults``),
-  ``brains`` (the request queue, ``Brain`` and ``ActionBrain``), ``parking`` (the
-  running ``Learn`` nodes whose trees wait on their brain, checked all at once), ``option_brain``
+  ``brains`` (the request queue, the parked ``Learn`` nodes whose trees wait on their brain
+  and are checked all at once, ``Brain`` and ``ActionBrain``), ``option_brain``
   (``OptionBrain`` and the child orders it chooses), their transitions (``transitions``:
   open ones with their per-step rewards, staged ones, the ledger), observers
   (``observers``) and the one checkpoint format of a run (``checkpoints``).

@@ -36,9 +36,8 @@ from mdrlbt.learning.attachment import (
     RewardDefaults,
     constant_ports,
 )
-from mdrlbt.learning.brains import ActionBrain, RequestQueue
+from mdrlbt.learning.brains import ActionBrain, ParkedSlots, RequestQueue
 from mdrlbt.learning.node_types import REWARD_PORTS
-from mdrlbt.learning.parking import ParkedSlots
 from mdrlbt.learning.transitions import StepRewards
 from mdrlbt.rl.config import NodeRewards
 
@@ -92,7 +91,7 @@ class LearnSettings:
 class Learn(LearningNode, ActionNode):
     """While it keeps RUNNING, its tick only counts a decision and asks its brain for one,
     so a Learn under nodes that pass RUNNING up parks its tree on its brain's
-    ``ParkedSlots`` (``learning.parking``), which says when the tree must be ticked again."""
+    ``ParkedSlots`` (``learning.brains``), which says when the tree must be ticked again."""
 
     __slots__ = ("settings", "brain_ref", "requests", "slot", "goal_ref", "may_park", "parking")
     learns_actions = True

@@ -17,10 +17,9 @@ import numpy as np
 
 from mdrlbt.bt.ports import Constant
 from mdrlbt.learning.brain_specs import BrainKind, BrainSpec, LearnerFactory
-from mdrlbt.learning.brains import ActionBrain, Brain
+from mdrlbt.learning.brains import ActionBrain, Brain, GoalsSettled
 from mdrlbt.learning.observers import Observer
 from mdrlbt.learning.option_brain import OptionBrain
-from mdrlbt.learning.parking import GoalsSettled
 from mdrlbt.learning.transitions import RewardLedger
 
 if TYPE_CHECKING:
@@ -68,7 +67,7 @@ class LearningRuntime:
     reward_defaults: RewardDefaults = NO_REWARD_DEFAULTS
     goals_settled: GoalsSettled | None = None
     """Which of the goals ``goal`` made (by ``Goal.row``) are reached or impossible, all at
-    once; None: waiting learning nodes do not park their trees (``learning.parking``)."""
+    once; None: waiting learning nodes do not park their trees (``brains.ParkedSlots``)."""
 
     @classmethod
     def of(
