@@ -12,10 +12,16 @@ A task asks for the CPUs it uses and runs MuJoCo on that many threads; torch run
 (``rl.threads``: one thread keeps a seed's run bit for bit the same, as the local run's).
 A task whose worker dies is retried by Ray; the retry finds the unit's run directory and
 resumes it from its latest checkpoint, as a local run started again does.
+
+Ctrl-C cancels the running tasks, which Ray does by raising ``KeyboardInterrupt`` in them: a
+training writes its checkpoint and stops, as it does locally, and the driver waits for that
+before it leaves (leaving ends the tasks of its job, mid-write if need be). A unit that
+finished meanwhile keeps its result.
 """
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -23,6 +29,7 @@ from typing import Any
 from mdrlbt.cluster.worker_threads import use_threads
 from mdrlbt.experiment.plan import RunOptions
 from mdrlbt.experiment.runner import (
+    ExperimentInterrupted,
     FinishedUnit,
     PlannedUnit,
     RowOutcome,
@@ -35,6 +42,10 @@ from mdrlbt.experiment.table_loader import LoadedTable
 
 TASK_RETRIES = 3
 """Times Ray runs a unit again after its worker died (each time from its last checkpoint)."""
+STOP_SECONDS = 300.0
+"""How long a Ctrl-C waits for the running units to write their checkpoints and stop."""
+INTERRUPTED = "interrupted"
+"""The status of a unit whose task was cancelled (``RowOutcome.message`` says where)."""
 
 
 def run_unit(
@@ -47,7 +58,14 @@ def run_unit(
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
 
-    return attempt(loaded, planned.unit, planned.config, options.out, report)
+    unit = planned.unit
+    try:
+        return attempt(loaded, unit, planned.config, options.out, report)
+    except ExperimentInterrupted as stopped:  # cancelled while training: checkpoint written
+        return RowOutcome(unit.row.id, unit.seed, INTERRUPTED, str(stopped)), None
+    except KeyboardInterrupt:  # cancelled while evaluating
+        message = f"{unit.name} interrupted while evaluating; it is evaluated again on the next run"
+        return RowOutcome(unit.row.id, unit.seed, INTERRUPTED, message), None
 
 
 def run_experiment_on_ray(
@@ -91,10 +109,34 @@ def run_experiment_on_ray(
             outcomes[unit.unit.key] = outcome
             report(f"{unit.unit.name}: {outcome.status}{_suffix(outcome)}")
     except KeyboardInterrupt:
-        for ref in running:
-            ray.cancel(ref)  # the trainings write a checkpoint and stop
-        raise
+        raise ExperimentInterrupted(_stop(ray, running, options, report)) from None
     return [outcomes[unit.unit.key] for unit in planned]
+
+
+def _stop(
+    ray: Any, running: dict[Any, PlannedUnit], options: RunOptions, report: Callable[[str], None]
+) -> str:
+    """Cancel the running units and wait until they stop (a second Ctrl-C stops waiting:
+    what their trainings did after their last checkpoints is then lost); the message of the
+    interruption."""
+    from mdrlbt.experiment.results import write_result
+
+    for ref in running:
+        ray.cancel(ref)  # a KeyboardInterrupt in the task: its training writes a checkpoint
+    ready: list[Any] = []
+    if running:
+        with contextlib.suppress(KeyboardInterrupt):  # a second Ctrl-C
+            ready = ray.wait(list(running), num_returns=len(running), timeout=STOP_SECONDS)[0]
+    lines: list[str] = []
+    for ref in ready:
+        unit = running[ref]
+        outcome, finished = _result_of(ray, ref, unit)
+        if finished is not None:
+            write_result(options.out, finished.result, finished.episodes)
+            report(f"{unit.unit.name}: {outcome.status}")
+        elif outcome.status == INTERRUPTED:
+            lines.append(outcome.message)
+    return "\n".join(lines) or "interrupted; run the same command again to resume"
 
 
 def _settle(

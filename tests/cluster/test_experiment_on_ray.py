@@ -189,3 +189,45 @@ def test_a_local_experiment_never_imports_ray(tmp_path: Path) -> None:
     )  # fmt: skip
     assert (tmp_path / "out" / "results" / "plain_bt" / "seed_0.json").is_file(), done.stderr
     assert done.stderr.splitlines()[-1] == "False"
+
+
+def test_ctrl_c_waits_for_the_units_checkpoints_and_the_rerun_resumes_there(
+    ray_head, ray_driver, tmp_path: Path
+) -> None:
+    """The driver's Ctrl-C cancels the running task, whose training writes its checkpoint
+    before the command exits 130; nothing trains on after it, and the next run resumes."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    write_table(tmp_path)
+    table = tmp_path / "one_row.yaml"
+    table.write_text(ONE_ROW)
+    out = tmp_path / "out"
+    checkpoints = out / "runs" / "tiny_ppo" / "seed_3" / "checkpoints"
+    command = [sys.executable, "-m", "mdrlbt.cli", "experiment", str(table), "--out", str(out),
+               "--ray", ray_head.address]  # fmt: skip
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ray_head.env
+    )
+    deadline = time.monotonic() + 300
+    while not list(checkpoints.glob("step_*.pt")) and time.monotonic() < deadline:
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=300)
+    assert process.returncode == 130, stderr
+    newest = max(checkpoints.glob("step_*.pt"))
+    stopped = int(newest.stem.removeprefix("step_"))
+    assert 0 < stopped < 6000
+    assert stderr.strip().endswith(
+        f"tiny_ppo seed 3 interrupted at {stopped} steps (checkpoint written); run the same "
+        "command again to resume"
+    )
+    assert ray_head.workers_running("run_unit") == []
+    written = newest.read_bytes()
+    outcomes = run_experiment_on_ray(ray_driver, load_table(table), RunOptions(out), print)
+    assert [(o.row, o.status) for o in outcomes] == [("tiny_ppo", "done")]
+    assert newest.read_bytes() == written  # resumed from it, not trained afresh
+    assert stored(out, "tiny_ppo", 3)["trained_steps"] == 6000
