@@ -6,11 +6,18 @@
     RUN/checkpoints/*.pt     every brain, every ``checkpoint_every`` steps and on Ctrl-C
     RUN/metrics.csv          one row per log interval
     RUN/tensorboard/         TensorBoard event files
+    RUN/.lock                held (``flock``) by the process training the run
 
 An existing run directory is never overwritten unless ``force`` is given, and ``force``
 replaces only a directory that is a run directory and holds nothing but the run's files
 (like ``git clean`` and ``rsync --delete``, it refuses the current folder, a folder holding
 the tree file and a folder with anything else in it). ``resume`` needs one with a checkpoint.
+
+One process trains a run at a time (``training_lock``): a second training of the same directory,
+new, resumed or forced, is refused before it changes anything. The lock goes with the
+process that holds it, however that process ends, so a killed training leaves none behind;
+the lock file itself stays (removing it would let a third process lock a new file while a
+second still waits on the old one).
 """
 
 from __future__ import annotations
@@ -18,6 +25,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +38,7 @@ METRICS_FILE = "metrics.csv"
 TENSORBOARD_DIR = "tensorboard"
 SUPERSEDED_DIR = "superseded"
 """Checkpoints after the one a run was resumed from, kept under ``checkpoints/``."""
+LOCK_FILE = ".lock"
 RUN_MARKER = "mdrlbt_run"
 RUN_FORMAT = "mdrlbt-run/1"
 UNMARKED_KEYS = frozenset({"tree_file", "brains", "n_envs", "seed", "checkpoint_every"})
@@ -54,7 +64,8 @@ def read_marked_config(run_dir: Path) -> dict[str, Any] | None:
 
 def _foreign_entries(run_dir: Path, config: dict[str, Any]) -> list[str]:
     """Entries of ``run_dir`` that training did not write (relative paths)."""
-    own = {CONFIG_FILE, METRICS_FILE, TENSORBOARD_DIR, CHECKPOINT_DIR, str(config["tree_file"])}
+    own = {CONFIG_FILE, METRICS_FILE, TENSORBOARD_DIR, CHECKPOINT_DIR, LOCK_FILE}
+    own.add(str(config["tree_file"]))
     foreign = [p.name for p in run_dir.iterdir() if p.name not in own]
     checkpoints = run_dir / CHECKPOINT_DIR
     if checkpoints.is_dir():
@@ -124,7 +135,7 @@ def check_new_run_dir(run_dir: Path, force: bool, tree_path: Path | None) -> boo
         check_output_dir(run_dir, "--run-dir")
     except OutputPathError as error:
         raise RunDirError(str(error)) from None
-    if not run_dir.exists() or not any(run_dir.iterdir()):
+    if not run_dir.exists() or all(path.name == LOCK_FILE for path in run_dir.iterdir()):
         return False
     if not force:
         raise RunDirError(
@@ -137,8 +148,10 @@ def check_new_run_dir(run_dir: Path, force: bool, tree_path: Path | None) -> boo
 
 def clear_run_dir(run_dir: Path) -> None:
     """Remove the files of the run in ``run_dir`` (checked by ``check_new_run_dir``); the
-    folder itself stays."""
+    folder itself and its lock file stay."""
     for path in run_dir.iterdir():
+        if path.name == LOCK_FILE:
+            continue
         if path.is_dir() and not path.is_symlink():
             shutil.rmtree(path)
         else:
@@ -147,6 +160,31 @@ def clear_run_dir(run_dir: Path) -> None:
 
 def make_run_dir(run_dir: Path) -> None:
     run_dir.mkdir(parents=True, exist_ok=True)
+
+
+@contextmanager
+def training_lock(run_dir: Path) -> Iterator[None]:
+    """Hold the lock of ``run_dir`` (made if missing) while the block trains it; a
+    ``RunDirError`` when another process holds it."""
+    import fcntl
+
+    make_run_dir(run_dir)
+    with (run_dir / LOCK_FILE).open("a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip()
+            process = f" (process {holder})" if holder.isdigit() else ""
+            raise RunDirError(
+                f"{run_dir} is in use: another training writes it{process}; wait for it to "
+                "end or stop it, then run this again"
+            ) from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"{os.getpid()}\n")
+        handle.flush()
+        yield  # closing the file releases the lock
 
 
 def resume_checkpoint(run_dir: Path, checkpoint: str | None) -> Path:

@@ -56,6 +56,7 @@ from mdrlbt.training.run_dir import (
     resume_checkpoint,
     run_task_file,
     supersede_later_checkpoints,
+    training_lock,
     write_config,
 )
 from mdrlbt.training.truncate import truncate_metrics
@@ -255,11 +256,20 @@ def train(
         # every sync point cuts the copies' episodes short: let each run ~10 full episodes
         episode_steps = prepared.sim.max_episode_steps() * n_envs
         checkpoint_every = max(DEFAULT_CHECKPOINT_EVERY, SYNC_EPISODES * episode_steps)
-    plan = _Plan(run_dir, steps, checkpoint_every, log_every, seed, n_envs, tree_path,
-                 resume_from, replace_old, sources)  # fmt: skip
     playing = collector(prepared)
     try:
-        return _run(prepared, playing, plan, say, progress)
+        if not resume:  # the brains' sources are read before the run directory is touched
+            for line in initialise(prepared.brains, tree_path, sources):
+                say(line)
+        with training_lock(run_dir):
+            # checked again under the lock: another training may have changed the folder
+            if resume:
+                resume_from = resume_checkpoint(run_dir, checkpoint)
+            else:
+                replace_old = check_new_run_dir(run_dir, force, tree_path)
+            plan = _Plan(run_dir, steps, checkpoint_every, log_every, seed, n_envs, tree_path,
+                         resume_from, replace_old)  # fmt: skip
+            return _run(prepared, playing, plan, say, progress)
     finally:
         playing.close()
 
@@ -278,9 +288,7 @@ class _Plan:
     resume_from: Path | None
     """The checkpoint a resumed run continues from; ``None`` for a new run."""
     replace_old: bool
-    """``--force`` on an earlier run: clear it once the brains' sources are read."""
-    sources: list
-    """``--init-from`` sources, read before the run directory is cleared."""
+    """``--force`` on an earlier run: clear it (the brains' sources are read by then)."""
 
 
 def _start(
@@ -289,8 +297,6 @@ def _start(
     """Resume the run from its checkpoint, or set up its directory; the episodes so far."""
     run_dir = plan.run_dir
     if plan.resume_from is None:
-        for line in initialise(prepared.brains, plan.tree_path, plan.sources):
-            say(line)
         if plan.replace_old:
             clear_run_dir(run_dir)
         make_run_dir(run_dir)

@@ -126,3 +126,27 @@ def test_kill_9_resumes_inside_the_seed_keeps_the_finished_one_and_matches_a_who
         assert resumed.keys() == uninterrupted.keys()
         for key in resumed:
             np.testing.assert_array_equal(resumed[key], uninterrupted[key])
+
+
+def test_a_second_run_of_the_same_table_leaves_the_unit_in_training_alone(
+    tmp_path: Path,
+) -> None:
+    table, out = write_table(tmp_path, "[3]"), tmp_path / "out"
+    run_dir = out / "runs" / "tiny_ppo" / "seed_3"
+    process = start(table, out)
+    try:
+        wait_for_checkpoint(process, run_dir)
+        config = (run_dir / "config.json").read_bytes()
+        outcomes, lines = run(table, out)
+        assert outcomes == [("tiny_ppo", 3, "failed")]
+        in_use = (
+            f"tiny_ppo seed 3: failed: RunDirError: {run_dir} is in use: another training "
+            f"writes it (process {process.pid}); wait for it to end or stop it, then run this "
+            "again"
+        )
+        assert in_use in lines
+        assert (run_dir / "config.json").read_bytes() == config
+        assert not (out / "results" / "tiny_ppo" / "seed_3.json").exists()
+    finally:
+        process.kill()
+        process.communicate(timeout=60)

@@ -141,7 +141,14 @@ def test_run_directory_holds_config_tree_metrics_and_tensorboard(
 ) -> None:
     result = train(tree, 200, tmp_path / "run", **RUN)
     names = sorted(p.name for p in (tmp_path / "run").iterdir())
-    assert names == ["checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml"]
+    assert names == [
+        ".lock",
+        "checkpoints",
+        "config.json",
+        "metrics.csv",
+        "tensorboard",
+        "tiny.yaml",
+    ]
     assert any((tmp_path / "run" / "tensorboard").iterdir())
     assert result.checkpoint == latest_checkpoint(tmp_path / "run")
     trained = load_run(tmp_path / "run")

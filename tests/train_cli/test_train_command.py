@@ -23,7 +23,7 @@ def test_a_tree_trains_into_runs_stem_for_its_brains_max_steps(
     assert (found["run"], found["steps"]) == (str(run), "300")
     assert found["checkpoint"] == str(run / "checkpoints" / "step_000000000300.pt")
     assert sorted(p.name for p in run.iterdir()) == [
-        "checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml",
+        ".lock", "checkpoints", "config.json", "metrics.csv", "tensorboard", "tiny.yaml",
     ]  # fmt: skip
     assert metric_steps(run) == [300]
 
