@@ -151,10 +151,20 @@ def attempt(
             report(f"{unit.name}: {diagnostic}")
         return RowOutcome(row, seed, "failed", str(error.diagnostics[0])), None
     except Exception as error:  # one unit's failure must not lose the rows after it
-        message = f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
+        message = _failure(error)
         report(f"{unit.name}: failed: {message}")
         return RowOutcome(row, seed, "failed", message), None
     return RowOutcome(row, seed, "done"), finished
+
+
+def _failure(error: Exception) -> str:
+    """A failed unit's message: a run directory that cannot be used (in use by another
+    training, say) as it is, anything else with its type."""
+    from mdrlbt.training.run_dir import RunDirError
+
+    if isinstance(error, RunDirError):
+        return str(error)
+    return f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
 
 
 def _run_unit(

@@ -140,7 +140,7 @@ def test_a_second_run_of_the_same_table_leaves_the_unit_in_training_alone(
         outcomes, lines = run(table, out)
         assert outcomes == [("tiny_ppo", 3, "failed")]
         in_use = (
-            f"tiny_ppo seed 3: failed: RunDirError: {run_dir} is in use: another training "
+            f"tiny_ppo seed 3: failed: {run_dir} is in use: another training "
             f"writes it (process {process.pid}); wait for it to end or stop it, then run this "
             "again"
         )
