@@ -65,6 +65,16 @@ def wait_for_checkpoint(process: subprocess.Popen, run_dir: Path) -> None:
         time.sleep(0.01)
 
 
+def started(tmp_path: Path, seeds: str, seed: int) -> tuple[Path, Path, Path, subprocess.Popen]:
+    """The table with ``seeds`` running in its own process, once the run of ``seed`` wrote a
+    checkpoint: the table, the output folder, that run's directory and the process."""
+    table, out = write_table(tmp_path, seeds), tmp_path / "out"
+    run_dir = out / "runs" / "tiny_ppo" / f"seed_{seed}"
+    process = start(table, out)
+    wait_for_checkpoint(process, run_dir)
+    return table, out, run_dir, process
+
+
 def run(table: Path, out: Path) -> tuple[list[tuple[str, int, str]], list[str]]:
     lines: list[str] = []
     outcomes = run_experiment(load_table(table), RunOptions(out), lines.append)
@@ -81,10 +91,7 @@ def episodes(out: Path, seed: int) -> dict[str, np.ndarray]:
 
 
 def test_ctrl_c_stops_with_a_checkpoint_and_the_rerun_resumes_there(tmp_path: Path) -> None:
-    table, out = write_table(tmp_path, "[3]"), tmp_path / "out"
-    run_dir = out / "runs" / "tiny_ppo" / "seed_3"
-    process = start(table, out)
-    wait_for_checkpoint(process, run_dir)
+    table, out, run_dir, process = started(tmp_path, "[3]", 3)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=300)
     assert process.returncode == 130
@@ -104,10 +111,7 @@ def test_ctrl_c_stops_with_a_checkpoint_and_the_rerun_resumes_there(tmp_path: Pa
 def test_kill_9_resumes_inside_the_seed_keeps_the_finished_one_and_matches_a_whole_run(
     tmp_path: Path,
 ) -> None:
-    table, out = write_table(tmp_path, "[3, 5]"), tmp_path / "out"
-    second = out / "runs" / "tiny_ppo" / "seed_5"
-    process = start(table, out)
-    wait_for_checkpoint(process, second)  # seed 3 is finished: its result is written
+    table, out, second, process = started(tmp_path, "[3, 5]", 5)  # seed 3 is finished
     process.kill()
     process.communicate(timeout=60)
     first_result = (out / "results" / "tiny_ppo" / "seed_3.json").read_bytes()
@@ -131,11 +135,8 @@ def test_kill_9_resumes_inside_the_seed_keeps_the_finished_one_and_matches_a_who
 def test_a_second_run_of_the_same_table_leaves_the_unit_in_training_alone(
     tmp_path: Path,
 ) -> None:
-    table, out = write_table(tmp_path, "[3]"), tmp_path / "out"
-    run_dir = out / "runs" / "tiny_ppo" / "seed_3"
-    process = start(table, out)
+    table, out, run_dir, process = started(tmp_path, "[3]", 3)
     try:
-        wait_for_checkpoint(process, run_dir)
         config = (run_dir / "config.json").read_bytes()
         outcomes, lines = run(table, out)
         assert outcomes == [("tiny_ppo", 3, "failed")]
