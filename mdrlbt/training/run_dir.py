@@ -22,6 +22,7 @@ second still waits on the old one).
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
@@ -39,6 +40,8 @@ TENSORBOARD_DIR = "tensorboard"
 SUPERSEDED_DIR = "superseded"
 """Checkpoints after the one a run was resumed from, kept under ``checkpoints/``."""
 LOCK_FILE = ".lock"
+NO_LOCKS = (errno.ENOLCK, errno.EOPNOTSUPP, errno.ENOSYS)
+"""What ``flock`` says on a file system that keeps no locks."""
 RUN_MARKER = "mdrlbt_run"
 RUN_FORMAT = "mdrlbt-run/1"
 UNMARKED_KEYS = frozenset({"tree_file", "brains", "n_envs", "seed", "checkpoint_every"})
@@ -172,7 +175,12 @@ def training_lock(run_dir: Path) -> Iterator[None]:
     with (run_dir / LOCK_FILE).open("a+") as handle:
         try:
             fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
+        except OSError as error:
+            if error.errno in NO_LOCKS:  # a file system without locks: train unguarded
+                yield
+                return
+            if not isinstance(error, BlockingIOError):
+                raise
             handle.seek(0)
             holder = handle.read().strip()
             process = f" (process {holder})" if holder.isdigit() else ""

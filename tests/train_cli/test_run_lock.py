@@ -4,6 +4,8 @@ process, however it ends."""
 
 from __future__ import annotations
 
+import errno
+import fcntl
 import os
 import signal
 import subprocess
@@ -11,10 +13,12 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 import typer
 from train_helpers import run_cli
 
 from mdrlbt.learning.checkpoints import saved_steps
+from mdrlbt.training.run_dir import RunDirError, training_lock
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -97,3 +101,29 @@ def test_ctrl_c_of_the_first_frees_the_run_for_the_second(tree: Path, tmp_path: 
     second.send_signal(signal.SIGINT)
     _, err = second.communicate(timeout=300)
     assert second.returncode == 130, err
+
+
+def test_the_lock_is_held_by_one_holder_at_a_time(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    with training_lock(run):
+        with pytest.raises(RunDirError) as refused, training_lock(run):
+            pass
+        assert str(refused.value) == (
+            f"{run} is in use: another training writes it (process {os.getpid()}); wait for it "
+            "to end or stop it, then run this again"
+        )
+    with training_lock(run):  # released with the block
+        pass
+
+
+def test_a_file_system_without_locks_trains_unguarded(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def no_locks(*args: object) -> None:
+        raise OSError(errno.ENOLCK, "No locks available")
+
+    monkeypatch.setattr(fcntl, "flock", no_locks)
+    entered = []
+    with training_lock(tmp_path / "run"):
+        entered.append(True)
+    assert entered == [True]
