@@ -78,8 +78,6 @@ def run_experiment_on_ray(
     """Run the rows ``options`` select as tasks; what happened to each unit, in run order."""
     from dataclasses import replace
 
-    from mdrlbt.experiment.results import write_result
-
     # the workers' current folder is not the driver's
     loaded = replace(loaded, path=loaded.path.resolve())
     options = replace(options, out=options.out.resolve())
@@ -103,9 +101,7 @@ def run_experiment_on_ray(
                 continue
             ready, _ = ray.wait(list(running), num_returns=1)
             unit = running.pop(ready[0])
-            outcome, finished = _result_of(ray, ready[0], unit)
-            if finished is not None:
-                write_result(options.out, finished.result, finished.episodes)
+            outcome = _collect(ray, ready[0], unit, options)
             outcomes[unit.unit.key] = outcome
             report(f"{unit.unit.name}: {outcome.status}{_suffix(outcome)}")
     except KeyboardInterrupt:
@@ -119,8 +115,6 @@ def _stop(
     """Cancel the running units and wait until they stop (a second Ctrl-C stops waiting:
     what their trainings did after their last checkpoints is then lost); the message of the
     interruption."""
-    from mdrlbt.experiment.results import write_result
-
     for ref in running:
         ray.cancel(ref)  # a KeyboardInterrupt in the task: its training writes a checkpoint
     ready: list[Any] = []
@@ -129,11 +123,9 @@ def _stop(
             ready = ray.wait(list(running), num_returns=len(running), timeout=STOP_SECONDS)[0]
     lines: list[str] = []
     for ref in ready:
-        unit = running[ref]
-        outcome, finished = _result_of(ray, ref, unit)
-        if finished is not None:
-            write_result(options.out, finished.result, finished.episodes)
-            report(f"{unit.unit.name}: {outcome.status}")
+        outcome = _collect(ray, ref, running[ref], options)
+        if outcome.status == "done":  # finished before the cancel reached it
+            report(f"{running[ref].unit.name}: done")
         elif outcome.status == INTERRUPTED:
             lines.append(outcome.message)
     return "\n".join(lines) or "interrupted; run the same command again to resume"
@@ -169,6 +161,16 @@ def _settle(
         else:
             ready.append(unit)
     return still, ready
+
+
+def _collect(ray: Any, ref: Any, unit: PlannedUnit, options: RunOptions) -> RowOutcome:
+    """The outcome of a task that ended; its result is written when it has one."""
+    from mdrlbt.experiment.results import write_result
+
+    outcome, finished = _result_of(ray, ref, unit)
+    if finished is not None:
+        write_result(options.out, finished.result, finished.episodes)
+    return outcome
 
 
 def _result_of(ray: Any, ref: Any, unit: PlannedUnit) -> tuple[RowOutcome, FinishedUnit | None]:

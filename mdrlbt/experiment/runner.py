@@ -60,7 +60,8 @@ class RowOutcome:
     row: str
     seed: int
     status: str
-    """``kept`` (finished earlier), ``done``, ``failed`` or ``skipped`` (a dependency failed)."""
+    """``kept`` (finished earlier), ``done``, ``failed`` or ``skipped`` (a dependency failed);
+    on Ray also ``interrupted`` (a task cancelled by Ctrl-C, ``message`` says where)."""
     message: str = ""
 
 
@@ -158,11 +159,13 @@ def attempt(
 
 
 def _failure(error: Exception) -> str:
-    """A failed unit's message: a run directory that cannot be used (in use by another
-    training, say) as it is, anything else with its type."""
+    """A failed unit's message: the errors the commands print as they are (a run directory
+    that cannot be used, in use by another training say, or a checkpoint that cannot be
+    read), anything else with its type."""
+    from mdrlbt.rl.errors import CheckpointError
     from mdrlbt.training.run_dir import RunDirError
 
-    if isinstance(error, RunDirError):
+    if isinstance(error, (CheckpointError, RunDirError)):
         return str(error)
     return f"{type(error).__name__}: {(str(error).splitlines() or [''])[0]}"
 

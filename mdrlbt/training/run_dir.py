@@ -16,8 +16,8 @@ the tree file and a folder with anything else in it). ``resume`` needs one with 
 One process trains a run at a time (``training_lock``): a second training of the same directory,
 new, resumed or forced, is refused before it changes anything. The lock goes with the
 process that holds it, however that process ends, so a killed training leaves none behind;
-the lock file itself stays (removing it would let a third process lock a new file while a
-second still waits on the old one).
+the lock file itself stays (removing it would let a process that opened the old file lock it
+while a third locks a new one).
 """
 
 from __future__ import annotations
