@@ -29,10 +29,22 @@ def _nearest_existing(path: Path) -> Path:
     return Path("/")
 
 
-def check_output_file(path: Path, option: str) -> None:
-    """``path`` is a file this process can create or replace (its folder exists)."""
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf")
+"""Names a figure (a plot of curves or distributions) can be written to: matplotlib chooses
+the format by the suffix."""
+ANIMATION_SUFFIXES = (".gif", ".png", ".webp")
+"""Names an episode's animation can be written to: Pillow chooses the format by the suffix
+(an animated PNG or WebP besides GIF)."""
+
+
+def check_output_file(path: Path, option: str, suffixes: tuple[str, ...] = ()) -> None:
+    """``path`` is a file this process can create or replace (its folder exists); with
+    ``suffixes``, its name ends in one of them (the writer chooses the format by it)."""
     if path.is_dir():
         raise OutputPathError(option, f"{path} is a directory; give a file name")
+    if suffixes and path.suffix.lower() not in suffixes:
+        listed = ", ".join(suffixes[:-1]) + f" or {suffixes[-1]}"
+        raise OutputPathError(option, f"{path} names no format to write; end it in {listed}")
     folder = path.parent
     if not folder.exists():
         raise OutputPathError(option, f"folder {folder} does not exist")

@@ -18,8 +18,9 @@ import typer
 
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
 from mdrlbt.cli.builtin_commands import tree_path
-from mdrlbt.cli.limits import SEED_MAX
+from mdrlbt.cli.limits import EPISODES_MAX, SEED_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
+from mdrlbt.output_paths import ANIMATION_SUFFIXES, IMAGE_SUFFIXES
 
 TREE_OR_RUN_HELP = (
     "A tree file, a training run directory, or one of a run's checkpoint files "
@@ -68,13 +69,15 @@ def run_target(command: str, tree: Path, checkpoint: str | None) -> tuple[str, P
         refuse(command, str(error))
 
 
-def _check_output(command: str, path: Path | None, option: str) -> None:
+def _check_output(
+    command: str, path: Path | None, option: str, suffixes: tuple[str, ...] = ()
+) -> None:
     from mdrlbt.output_paths import OutputPathError, check_output_file
 
     if path is None:
         return
     try:
-        check_output_file(path, option)
+        check_output_file(path, option, suffixes)
     except OutputPathError as error:
         refuse(command, str(error))
 
@@ -164,7 +167,9 @@ def eval_command(
     tree: Annotated[
         Path, typer.Argument(help=EVAL_TARGET_HELP, metavar="TREE_OR_RUN", callback=tree_path)
     ],
-    episodes: Annotated[int, typer.Option("--episodes", min=1, help="Episodes to run.")] = 32000,
+    episodes: Annotated[
+        int, typer.Option("--episodes", min=1, max=EPISODES_MAX, help="Episodes to run.")
+    ] = 32000,
     seed: Annotated[
         int, typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw.")
     ] = 0,
@@ -219,7 +224,7 @@ def eval_command(
 
     from mdrlbt.evaluation import EvalSummary, copies_for
 
-    _check_output("eval", plot, "--plot")
+    _check_output("eval", plot, "--plot", IMAGE_SUFFIXES)
     exported = _exported_folder(tree, backend, checkpoint)
     path, chosen = (str(tree), None) if exported else run_target("eval", tree, checkpoint)
     if backend is Backend.ONNX and not Path(path).is_dir():
@@ -357,7 +362,7 @@ def render_command(
     from mdrlbt.rl.errors import CheckpointError
     from mdrlbt.training.run_dir import RunDirError
 
-    _check_output("render", out, "--out")
+    _check_output("render", out, "--out", ANIMATION_SUFFIXES)
     _check_output("render", record, "--record")
     path, chosen = run_target("render", tree, checkpoint)
     try:

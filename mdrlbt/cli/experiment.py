@@ -18,6 +18,7 @@ import typer
 from mdrlbt import exit_codes
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
 from mdrlbt.cli.builtin_commands import tree_path
+from mdrlbt.cli.limits import EPISODES_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 
 
@@ -34,6 +35,7 @@ def experiment_command(
         typer.Option(
             "--episodes",
             min=1,
+            max=EPISODES_MAX,
             help="Evaluation episodes per row, split over its seeds (default: the table's).",
         ),
     ] = None,

@@ -16,11 +16,11 @@ def plot_command(
     out: Annotated[Path, typer.Option("--out", "-o", help="PNG to write.")] = Path("curves.png"),
 ) -> None:
     """Plot mean episode score and each brain's mean reward against training steps."""
-    from mdrlbt.output_paths import OutputPathError, check_output_file
+    from mdrlbt.output_paths import IMAGE_SUFFIXES, OutputPathError, check_output_file
     from mdrlbt.training.curves import MetricsError, plot_curves, read_curves
 
     try:
-        check_output_file(out, "--out")
+        check_output_file(out, "--out", IMAGE_SUFFIXES)
         curves = [read_curves(run) for run in runs]
     except (MetricsError, OutputPathError) as error:
         refuse("plot", str(error))

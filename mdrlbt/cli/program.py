@@ -97,7 +97,15 @@ def main(argv: list[str] | None = None) -> None:
     except Exception as error:  # any failure: one line for users, the traceback with --debug
         if debug:
             raise
-        first_line = str(error).splitlines()[0] if str(error) else ""
-        typer.echo(f"mdrlbt: error: {type(error).__name__}: {first_line}", err=True)
+        typer.echo(f"mdrlbt: error: {_one_line(error)}", err=True)
         typer.echo("(run with --debug to see the traceback)", err=True)
         sys.exit(exit_codes.FAILED)
+
+
+def _one_line(error: Exception) -> str:
+    """What failed, in one line: a file the system refused as the path and the system's
+    reason (disk full, permission), anything else as its kind and first line."""
+    if isinstance(error, OSError) and error.filename is not None and error.strerror:
+        return f"{error.filename}: {error.strerror}"
+    first_line = str(error).splitlines()[0] if str(error) else ""
+    return f"{type(error).__name__}: {first_line}"

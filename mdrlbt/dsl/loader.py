@@ -33,7 +33,7 @@ def read_document(
     there are errors, so use it only when none of the diagnostics is an error.
     """
     kind = tree_format(path)
-    if kind is None:
+    if kind is None and os.path.exists(path):  # a missing file is reported as missing
         suffix = os.path.splitext(path)[1] or "no suffix"
         return None, [
             Diagnostic(
@@ -47,9 +47,9 @@ def read_document(
         source = read_source(path)
     except DiagnosticError as error:
         return None, error.diagnostics
-    if kind == "yaml":
-        return load_yaml(source)
-    return load_xml(source, include_root)
+    if kind == "xml":
+        return load_xml(source, include_root)
+    return load_yaml(source)
 
 
 def has_errors(diagnostics: list[Diagnostic]) -> bool:

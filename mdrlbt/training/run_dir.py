@@ -162,7 +162,13 @@ def clear_run_dir(run_dir: Path) -> None:
 
 
 def make_run_dir(run_dir: Path) -> None:
-    run_dir.mkdir(parents=True, exist_ok=True)
+    """Make ``run_dir`` and its parents; a ``RunDirError`` when the file system refuses (a
+    read-only or special file system passes the permission check that
+    ``check_new_run_dir`` makes)."""
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise RunDirError(f"--run-dir: {run_dir} cannot be made ({error.strerror})") from None
 
 
 @contextmanager

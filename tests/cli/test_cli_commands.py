@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import errno
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -171,6 +173,22 @@ def test_unexpected_error_is_one_line_without_debug(
     ]
     with pytest.raises(RuntimeError, match="^disk on fire\nsecond line$"):
         cli.main(["--debug", "validate", "x.yaml"])
+
+
+def test_a_file_the_system_refuses_is_named_with_the_reason(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def full(path: str) -> list[object]:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), "runs/x/metrics.csv")
+
+    monkeypatch.setattr(tree_commands, "_file_diagnostics", full)
+    with pytest.raises(SystemExit) as stopped:
+        cli.main(["validate", "x.yaml"])
+    assert stopped.value.code == 1
+    assert capsys.readouterr().err.splitlines() == [
+        "mdrlbt: error: runs/x/metrics.csv: No space left on device",
+        "(run with --debug to see the traceback)",
+    ]
 
 
 def test_console_script_reports_a_bad_file_without_traceback(tmp_path: Path) -> None:

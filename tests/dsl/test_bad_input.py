@@ -139,6 +139,18 @@ def test_paths_that_are_not_tree_files(tmp_path: Path, make, expected: str) -> N
     assert [str(d) for d in diagnostics] == [expected.replace("{f}", str(path))]
 
 
+def test_a_missing_path_without_a_suffix_is_reported_missing(tmp_path: Path) -> None:
+    path = tmp_path / "nosuch"
+    _, diagnostics = read_document(str(path))
+    assert [str(d) for d in diagnostics] == [f"{path}:1:1: error: file not found (check the path)"]
+    path.mkdir()
+    _, diagnostics = read_document(str(path))
+    assert [str(d) for d in diagnostics] == [
+        f"{path}:1:1: error: unknown tree file type (no suffix) (tree files end in .yaml, "
+        ".yml or .xml)"
+    ]
+
+
 def load_bytes(data: bytes, fmt: str) -> list[str]:
     try:
         source = decode_source(f"fuzz.{fmt}", data)

@@ -11,6 +11,7 @@ import typer
 from typer.testing import CliRunner
 
 from mdrlbt.cli.eval_render import register
+from mdrlbt.cli.limits import EPISODES_MAX
 from mdrlbt.evaluation import evaluate, prepare
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
@@ -159,6 +160,15 @@ def test_bad_input_gives_diagnostics_and_exit_2(
     code, stdout, stderr = run_cli(cli, "eval", path, "--episodes", "2")
     assert (code, stdout) == (2, "")
     assert stderr.splitlines() == [expected.format(path=path)]
+
+
+def test_more_episodes_than_an_evaluation_keeps_is_a_usage_error(cli: typer.Typer) -> None:
+    code, stdout, stderr = run_cli(cli, "eval", EXP1, "--episodes", str(EPISODES_MAX + 1))
+    assert (code, stdout) == (2, "")
+    inside = [line.strip("│ ").rstrip() for line in stderr.splitlines() if line.startswith("│")]
+    assert " ".join(inside) == (
+        f"Invalid value for '--episodes': Input should be less than or equal to {EPISODES_MAX}"
+    )
 
 
 def test_a_tree_the_compiler_rejects_gives_its_diagnostics(

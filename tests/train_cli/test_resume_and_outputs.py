@@ -219,6 +219,11 @@ def test_output_paths_that_cannot_be_written_exit_2_first(
             f"mdrlbt render: --out: {tmp_path} is a directory; give a file name",
         ),
         (
+            ["eval", run, "--episodes", "100000", "--plot", tmp_path / "p.txt"],
+            f"mdrlbt eval: --plot: {tmp_path}/p.txt names no format to write; end it in .png, "
+            ".svg or .pdf",
+        ),
+        (
             ["plot", run, "--out", missing / "c.png"],
             f"mdrlbt plot: --out: folder {missing} does not exist",
         ),

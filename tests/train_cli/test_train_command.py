@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import errno
+import os
 from pathlib import Path
 
 import pytest
@@ -216,6 +218,22 @@ def test_a_missing_tree_file_is_a_diagnostic(app: typer.Typer, tmp_path: Path) -
     code, _, err = run_cli(app, "train", missing, "--run-dir", tmp_path / "run")
     assert code == 2
     assert err.splitlines() == [f"{missing}:1:1: error: file not found (check the path)"]
+
+
+def test_a_run_directory_the_file_system_refuses_exits_2(
+    app: typer.Typer, tree: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # a read-only or special file system (/proc) passes the permission check, even for root
+    def read_only(self: Path, *args: object, **kwargs: object) -> None:
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(self))
+
+    monkeypatch.setattr(Path, "mkdir", read_only)
+    run = tmp_path / "run"
+    code, out, err = run_cli(app, "train", tree, "--steps", "100", "--run-dir", run)
+    assert (code, out) == (2, "")
+    assert err.splitlines() == [
+        f"mdrlbt train: --run-dir: {run} cannot be made (Read-only file system)"
+    ]
 
 
 def test_progress_reports_every_brain(tree: Path, tmp_path: Path) -> None:
