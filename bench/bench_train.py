@@ -39,6 +39,7 @@ import os
 import statistics
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,15 +65,41 @@ EPOCHS = 3
 GYM_ID = "mdrlbt/FireRescue1-v0"
 
 
-def train_round(tree: Path, steps: int, seed: int, n_envs: int = N_ENVS) -> float:
+FLOOR_CPU: list[float] = []
+"""CPU seconds per env-step of each floor round: every thread of the process (MuJoCo's)."""
+UPDATE_CPU: list[float] = []
+"""CPU seconds per env-step that the PPO updates of each ``mdrlbt train`` round took."""
+
+
+def train_round(
+    tree: Path, steps: int, seed: int, n_envs: int = N_ENVS, update_cpu: list[float] | None = None
+) -> float:
+    """env-steps/s of one training; with ``update_cpu``, the CPU seconds per env-step its PPO
+    updates took are appended to it (each update on the clock of the thread it runs in)."""
+    from mdrlbt.rl.ppo import PPO
     from mdrlbt.training import train
 
-    with tempfile.TemporaryDirectory() as run_dir:
-        run = lambda: train(  # noqa: E731
-            tree, steps, Path(run_dir) / "run", seed=seed, n_envs=n_envs,
-            checkpoint_every=10 * steps, log_every=10 * steps,
-        )  # fmt: skip
-        result, seconds = timed(run)
+    learn, spent = PPO._learn, [0.0]
+
+    def timed_learn(self: PPO, *args: object) -> dict[str, float]:
+        start = time.thread_time()
+        try:
+            return learn(self, *args)  # type: ignore[arg-type]
+        finally:
+            spent[0] += time.thread_time() - start
+
+    PPO._learn = timed_learn  # type: ignore[method-assign]
+    try:
+        with tempfile.TemporaryDirectory() as run_dir:
+            run = lambda: train(  # noqa: E731
+                tree, steps, Path(run_dir) / "run", seed=seed, n_envs=n_envs,
+                checkpoint_every=10 * steps, log_every=10 * steps,
+            )  # fmt: skip
+            result, seconds = timed(run)
+    finally:
+        PPO._learn = learn  # type: ignore[method-assign]
+    if update_cpu is not None:
+        update_cpu.append(spent[0] / result.steps)
     return result.steps / seconds
 
 
@@ -101,7 +128,7 @@ def bench_tree(folder: Path, overlap_updates: bool = False) -> Path:
 
 def mdrlbt_round(steps: int, seed: int) -> float:
     with tempfile.TemporaryDirectory() as folder:
-        return train_round(bench_tree(Path(folder)), steps, seed)
+        return train_round(bench_tree(Path(folder)), steps, seed, update_cpu=UPDATE_CPU)
 
 
 def mdrlbt_overlapped_round(steps: int, seed: int) -> float:
@@ -180,7 +207,9 @@ def floor_round(steps: int, seed: int, n_envs: int = N_ENVS) -> float:
                 world.reset(finished)
         return steps // n_envs * n_envs
 
+    cpu = time.process_time()
     stepped, seconds = timed(run)
+    FLOOR_CPU.append((time.process_time() - cpu) / stepped)
     return stepped / seconds
 
 
@@ -263,6 +292,18 @@ def main() -> None:
     console.print(
         f"ratios are against each SB3 side's faster thread count; load average (1 min) "
         f"{load_before:.2f} before, {os.getloadavg()[0]:.2f} after"
+    )
+    # A training does at least the floor's work and its updates' on these cores: however its
+    # threads are scheduled, it cannot be faster than cores / (CPU seconds per env-step).
+    cores = len(os.sched_getaffinity(0))
+    floor_cpu, update_cpu = statistics.median(FLOOR_CPU), statistics.median(UPDATE_CPU)
+    ceiling = min(cores / (floor_cpu + update_cpu), best["floor"])
+    console.print(
+        f"ceiling on {cores} cores: the floor's {floor_cpu * 1e6:.1f} CPU-us per env-step (all "
+        f"threads) and the PPO updates' {update_cpu * 1e6:.1f} (medians) allow at most "
+        f"{ceiling:,.0f} env-steps/s: {ceiling / best['floor']:.0%} of the floor, "
+        f"{ceiling / best['sb3_batched']:.2f}x SB3 batched, before any of the tree's, "
+        "rewards' or buffers' own time"
     )
 
 
