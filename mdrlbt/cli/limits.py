@@ -7,3 +7,10 @@ SEED_MAX = 2**32 - 1
 EPISODES_MAX = 10**8
 """The most episodes one evaluation plays: each one's score, time and counts are kept (about
 60 bytes) for its statistics, and 10**8 of them take days at the loop's speed."""
+
+TICKS_MAX = 10**6
+"""The most ticks ``mdrlbt tick`` runs: it prints a line per tick (and a recording keeps
+each), all held until the run ends."""
+
+PERIOD_MS_MAX = 86_400_000.0
+"""The longest simulated time between two ticks, a day: the clock must stay finite."""

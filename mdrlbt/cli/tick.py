@@ -18,6 +18,7 @@ import typer
 
 from mdrlbt import exit_codes
 from mdrlbt.cli.builtin_commands import tree_path
+from mdrlbt.cli.limits import PERIOD_MS_MAX, TICKS_MAX
 from mdrlbt.cli.messages import exit_invalid, print_diagnostics
 from mdrlbt.dsl.diagnostics import Diagnostic
 
@@ -173,10 +174,17 @@ def _blackboard_entries(entries: list[str]) -> dict[str, object]:
 
 def tick_command(
     file: Annotated[Path, typer.Argument(help="A tree of logic-only nodes.", callback=tree_path)],
-    ticks: Annotated[int, typer.Option("--ticks", min=1, help="How many ticks.")] = 1,
+    ticks: Annotated[
+        int, typer.Option("--ticks", min=1, max=TICKS_MAX, help="How many ticks.")
+    ] = 1,
     period_ms: Annotated[
         float,
-        typer.Option("--period-ms", min=0.0, help="Simulated milliseconds between two ticks."),
+        typer.Option(
+            "--period-ms",
+            min=0.0,
+            max=PERIOD_MS_MAX,
+            help="Simulated milliseconds between two ticks.",
+        ),
     ] = 100.0,
     blackboard: Annotated[
         list[str] | None,

@@ -104,3 +104,24 @@ def test_tick_error_inside_a_subtree_points_into_the_subtree(tmp_path: Path) -> 
     result = runner.invoke(cli.app, ["tick", str(tree_file(tmp_path, text))])
     assert result.exit_code == 2
     assert result.stderr.startswith(f"{tmp_path / 't.yaml'}:7:5: error: tick 1 (t=0.000 s): ")
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--ticks", "1000001"], "Invalid value for '--ticks': Input should be less than or "
+         "equal to 1000000"),
+        (["--period-ms", "inf"], "Invalid value for '--period-ms': Input should be less than "
+         "or equal to 86400000"),
+        (["--period-ms", "nan"], "Invalid value for '--period-ms': Input should be less than "
+         "or equal to 86400000"),
+    ],
+    ids=["ticks", "infinite period", "nan period"],
+)  # fmt: skip
+def test_tick_counts_and_periods_out_of_range_are_usage_errors(
+    tmp_path: Path, options: list[str], message: str
+) -> None:
+    result = runner.invoke(cli.app, ["tick", str(tree_file(tmp_path, SLEEP_TREE)), *options])
+    assert (result.exit_code, result.stdout) == (2, "")
+    inside = [line.strip("│ ").rstrip() for line in result.stderr.splitlines() if "│" in line]
+    assert " ".join(inside) == message
