@@ -18,7 +18,7 @@ import typer
 from mdrlbt import exit_codes
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
 from mdrlbt.cli.builtin_commands import tree_path
-from mdrlbt.cli.limits import EPISODES_MAX
+from mdrlbt.cli.limits import BUDGET_SCALE_MAX, EPISODES_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 
 
@@ -28,7 +28,12 @@ def experiment_command(
     ],
     budget_scale: Annotated[
         float,
-        typer.Option("--budget-scale", min=0.0, help="Multiply every row's training steps."),
+        typer.Option(
+            "--budget-scale",
+            min=0.0,
+            max=BUDGET_SCALE_MAX,
+            help="Multiply every row's training steps.",
+        ),
     ] = 1.0,
     episodes: Annotated[
         int | None,

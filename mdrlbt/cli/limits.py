@@ -14,3 +14,7 @@ each), all held until the run ends."""
 
 PERIOD_MS_MAX = 86_400_000.0
 """The longest simulated time between two ticks, a day: the clock must stay finite."""
+
+BUDGET_SCALE_MAX = 1000.0
+"""The most ``experiment --budget-scale`` multiplies a table's training steps by: every
+budget stays a count of steps a run can reach (a thousand times Table 1's is 10**10)."""

@@ -127,6 +127,25 @@ def test_unknown_only_row_is_a_diagnostic(folder: Path, capsys) -> None:
     )
 
 
+@pytest.mark.parametrize(
+    ("option", "value", "bound"),
+    [("--budget-scale", "inf", "less than or equal to 1000"),
+     ("--episodes", "100000001", "less than or equal to 100000000")],
+)  # fmt: skip
+def test_options_beyond_what_a_run_can_reach_are_usage_errors(
+    folder: Path, capsys, option: str, value: str, bound: str
+) -> None:
+    path = folder / "table.yaml"
+    path.write_text(GOOD)
+    with pytest.raises(SystemExit) as exited:
+        main(["experiment", str(path), "--out", str(folder / "out"), option, value])
+    assert exited.value.code == 2
+    err = capsys.readouterr().err
+    inside = [line.strip("│ ").rstrip() for line in err.splitlines() if "│" in line]
+    assert " ".join(inside) == f"Invalid value for '{option}': Input should be {bound}"
+    assert not (folder / "out").exists()
+
+
 def test_a_row_started_from_trained_rows_may_train_nothing(folder: Path) -> None:
     path = folder / "table.yaml"
     path.write_text(GOOD + "  - {id: c, experiment: 1, model: c, tree: ppo.yaml, "
