@@ -18,7 +18,7 @@ import typer
 
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
 from mdrlbt.cli.builtin_commands import tree_path
-from mdrlbt.cli.limits import EPISODES_MAX, SEED_MAX
+from mdrlbt.cli.limits import ENVS_MAX, EPISODES_MAX, SEED_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 from mdrlbt.output_paths import ANIMATION_SUFFIXES, IMAGE_SUFFIXES
 
@@ -173,7 +173,9 @@ def eval_command(
     seed: Annotated[
         int, typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw.")
     ] = 0,
-    envs: Annotated[int, typer.Option("--envs", min=1, help="Copies stepped together.")] = 256,
+    envs: Annotated[
+        int, typer.Option("--envs", min=1, max=ENVS_MAX, help="Copies stepped together.")
+    ] = 256,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON.")] = False,
     plot: Annotated[
         Path | None, typer.Option("--plot", help="Write score and time histograms (PNG).")

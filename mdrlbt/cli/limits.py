@@ -18,3 +18,7 @@ PERIOD_MS_MAX = 86_400_000.0
 BUDGET_SCALE_MAX = 1000.0
 """The most ``experiment --budget-scale`` multiplies a table's training steps by: every
 budget stays a count of steps a run can reach (a thousand times Table 1's is 10**10)."""
+
+ENVS_MAX = 65_536
+"""The most copies a command steps together: each holds its MuJoCo data, its tree and its
+buffers' rows (65,536 copies of fire_rescue_1 take about 1.3 GB before any buffer)."""

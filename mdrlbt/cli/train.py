@@ -22,7 +22,7 @@ import typer
 from mdrlbt import exit_codes
 from mdrlbt.cli import blas_threads  # noqa: F401  (before numpy loads)
 from mdrlbt.cli.builtin_commands import tree_path
-from mdrlbt.cli.limits import SEED_MAX
+from mdrlbt.cli.limits import ENVS_MAX, SEED_MAX
 from mdrlbt.cli.messages import exit_invalid, refuse
 
 if TYPE_CHECKING:
@@ -135,7 +135,10 @@ def train_command(
         typer.Option("--seed", min=0, max=SEED_MAX, help="Seed of every random draw (default 0)."),
     ] = None,
     envs: Annotated[
-        int | None, typer.Option("--envs", min=1, help="Copies of the scenario trained together.")
+        int | None,
+        typer.Option(
+            "--envs", min=1, max=ENVS_MAX, help="Copies of the scenario trained together."
+        ),
     ] = None,
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue the run from its latest checkpoint.")

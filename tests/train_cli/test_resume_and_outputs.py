@@ -263,6 +263,18 @@ def test_a_seed_out_of_range_is_a_usage_error(
     assert not (run / "new").exists()
 
 
+@pytest.mark.parametrize("command", ["train", "eval"])
+def test_more_copies_than_a_command_steps_is_a_usage_error(
+    app: typer.Typer, tree: Path, run: Path, command: str
+) -> None:
+    target = [tree, "--run-dir", run / "new"] if command == "train" else [run]
+    code, out, err = run_cli(app, command, *target, "--envs", "65537")
+    assert (code, out) == (2, "")
+    inside = [line.strip("│ ").rstrip() for line in err.splitlines() if line.startswith("│")]
+    assert inside == ["Invalid value for '--envs': Input should be less than or equal to 65536"]
+    assert not (run / "new").exists()
+
+
 BUDGET_TREE = TREE.replace("# no max_steps: the brain follows --steps", "max_steps: 100")
 
 
