@@ -68,7 +68,7 @@ def read_marked_config(run_dir: Path) -> dict[str, Any] | None:
 def _foreign_entries(run_dir: Path, config: dict[str, Any]) -> list[str]:
     """Entries of ``run_dir`` that training did not write (relative paths)."""
     own = {CONFIG_FILE, METRICS_FILE, TENSORBOARD_DIR, CHECKPOINT_DIR, LOCK_FILE}
-    own.add(str(config["tree_file"]))
+    own.add(str(config.get("tree_file")))
     foreign = [p.name for p in run_dir.iterdir() if p.name not in own]
     checkpoints = run_dir / CHECKPOINT_DIR
     if checkpoints.is_dir():
@@ -272,7 +272,34 @@ def read_config(run_dir: Path) -> dict[str, Any]:
         raise RunDirError(f"{path}:{error.lineno}:{error.colno}: {error.msg}") from None
     if read_marked_config(run_dir) is None:
         raise RunDirError(f"{path}: not written by mdrlbt train (no {RUN_MARKER!r} key)")
+    if (problem := _config_problem(config)) is not None:
+        raise RunDirError(f"{path}: {problem} (mdrlbt train wrote it otherwise; it was changed)")
     return config
+
+
+COUNTS = {"seed": 0, "n_envs": 1, "checkpoint_every": 1, "log_every": 1}
+"""The whole-number keys of a run's config.json that the commands read, and their least
+values."""
+
+
+def _config_problem(config: dict[str, Any]) -> str | None:
+    """What is wrong with the values of a run's config.json that the commands read: the
+    tree file is read from inside the run (never from a path it names), counts are whole
+    numbers."""
+    tree = config.get("tree_file")
+    if not isinstance(tree, str) or tree in ("", ".", "..") or Path(tree).name != tree:
+        return f"'tree_file' is {tree!r}, not the name of a file in the run directory"
+    for key, least in COUNTS.items():
+        value = config.get(key)
+        if type(value) is not int or value < least:
+            return f"'{key}' is {value!r}, not a whole number of at least {least}"
+    steps = config.get("steps")
+    if steps is not None and (type(steps) is not int or steps < 0):
+        return f"'steps' is {steps!r}, not a whole number of at least 0"
+    scenario_file = config.get("scenario_file")
+    if scenario_file is not None and not isinstance(scenario_file, str):
+        return f"'scenario_file' is {scenario_file!r}, not a path"
+    return None
 
 
 def run_task_file(config: dict[str, Any]) -> Path | None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import errno
+import json
 import os
 from pathlib import Path
 
@@ -113,6 +114,35 @@ def test_run_directories_that_cannot_be_used_exit_2_with_one_line(
     code, out, err = run_cli(app, "train", tree, "--run-dir", run, *args)
     assert (code, out) == (2, "")
     assert err.splitlines() == [message.format(run=run, checkpoint=checkpoint)]
+
+
+TAMPERED_CONFIGS = [
+    ("tree_file", "../../etc/passwd.yaml", "'tree_file' is '../../etc/passwd.yaml', not the name "
+     "of a file in the run directory"),
+    ("tree_file", 5, "'tree_file' is 5, not the name of a file in the run directory"),
+    ("n_envs", -3, "'n_envs' is -3, not a whole number of at least 1"),
+    ("seed", 1.5, "'seed' is 1.5, not a whole number of at least 0"),
+    ("checkpoint_every", "10", "'checkpoint_every' is '10', not a whole number of at least 1"),
+    ("steps", True, "'steps' is True, not a whole number of at least 0"),
+    ("scenario_file", ["a"], "'scenario_file' is ['a'], not a path"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("key", "value", "problem"), TAMPERED_CONFIGS)
+def test_a_changed_config_is_one_line_for_train_and_eval(
+    app: typer.Typer, tree: Path, tmp_path: Path, key: str, value: object, problem: str
+) -> None:
+    run = tmp_path / "run"
+    write_run(app, tree, run)
+    config = run / "config.json"
+    config.write_text(json.dumps({**json.loads(config.read_text()), key: value}))
+    for command in (["train", "--resume", "--steps", "200", "--run-dir", run], ["eval", run]):
+        code, out, err = run_cli(app, *command)
+        assert (code, out) == (2, "")
+        assert err.splitlines() == [
+            f"mdrlbt {command[0]}: {config}: {problem} (mdrlbt train wrote it otherwise; it "
+            "was changed)"
+        ]
 
 
 def test_resume_without_a_checkpoint_says_to_start_it_fresh(
