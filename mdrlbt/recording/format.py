@@ -31,6 +31,7 @@ an older file reads with the current code. Version 2 added the ``progress`` rewa
 from __future__ import annotations
 
 import json
+import math
 import zipfile
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
@@ -241,8 +242,22 @@ def write_recording(recording: Recording, path: Path) -> None:
     partial.replace(path)
 
 
+MAX_UNPACKED_BYTES = 2**32
+"""The most a recording may unpack to (4 GiB): a small file that inflates to more (a zip
+bomb) is refused before anything is read."""
+
+
 def _read_array(archive: zipfile.ZipFile, name: str) -> np.ndarray:
-    with archive.open(f"{name}.npy") as source:
+    info = archive.getinfo(f"{name}.npy")
+    with archive.open(info) as source:  # the array's header first: what it would allocate
+        major, _ = np.lib.format.read_magic(source)
+        read_header = np.lib.format.read_array_header_1_0
+        if major > 1:
+            read_header = np.lib.format.read_array_header_2_0
+        shape, _, dtype = read_header(source)
+    if math.prod(shape) * dtype.itemsize > info.file_size:
+        raise ValueError(f"{name} claims {shape} of {dtype}, more than its {info.file_size} bytes")
+    with archive.open(info) as source:
         return np.lib.format.read_array(source, allow_pickle=False)
 
 
@@ -271,6 +286,12 @@ def read_recording(path: str | Path) -> Recording:
         reason = error.strerror if isinstance(error, OSError) and error.strerror else error
         raise RecordingError(f"{path}: not a recording ({reason})") from None
     with archive:
+        unpacked = sum(member.file_size for member in archive.infolist())
+        if unpacked > MAX_UNPACKED_BYTES:
+            raise RecordingError(
+                f"{path}: not read: it unpacks to {unpacked:,} bytes, and a recording is at "
+                f"most {MAX_UNPACKED_BYTES:,}"
+            )
         header = _header(archive, path)
         try:
             return _recording(archive, header)

@@ -14,6 +14,7 @@ import pytest
 from mdrlbt.bt.status_log import uids_in_order
 from mdrlbt.compiler import compile_tree
 from mdrlbt.dsl.xml_writer import write_instance_xml
+from mdrlbt.recording import format as format_module
 from mdrlbt.recording.format import (
     VERSION,
     RecordingError,
@@ -111,3 +112,38 @@ def test_a_file_that_is_no_recording_is_refused(make, message: str, tmp_path: Pa
 def test_a_missing_file_is_refused(tmp_path: Path) -> None:
     with pytest.raises(RecordingError, match="No such file or directory"):
         read_recording(tmp_path / "none.mdrlrec")
+
+
+def _rewritten(source: Path, path: Path, member: str, data: bytes) -> Path:
+    """A copy of the recording ``source`` with ``member`` replaced by ``data``."""
+    with zipfile.ZipFile(source) as old, zipfile.ZipFile(path, "w") as new:
+        for info in old.infolist():
+            new.writestr(info, data if info.filename == member else old.read(info))
+    return path
+
+
+def test_an_array_claiming_more_than_it_holds_is_refused_unread(tmp_path: Path) -> None:
+    tick_and_record(COUNTER, 4, tmp_path)
+    header = b"{'descr': '<f8', 'fortran_order': False, 'shape': (100000000000,), }"
+    lying = b"\x93NUMPY\x01\x00" + len(header + b"\n").to_bytes(2, "little") + header + b"\n"
+    path = _rewritten(tmp_path / "ticks.mdrlrec", tmp_path / "x.mdrlrec", "e0/times.npy", lying)
+    with pytest.raises(RecordingError) as caught:
+        read_recording(path)
+    assert str(caught.value) == (
+        f"{path}: a damaged recording (e0/times claims (100000000000,) of float64, more than "
+        f"its {len(lying)} bytes)"
+    )
+
+
+def test_a_recording_that_unpacks_to_more_than_the_bound_is_refused_unread(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(format_module, "MAX_UNPACKED_BYTES", 1000)
+    path = tmp_path / "bomb.mdrlrec"
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("header.json", b" " * 1001)  # deflates to a few bytes
+    with pytest.raises(RecordingError) as caught:
+        read_recording(path)
+    assert str(caught.value) == (
+        f"{path}: not read: it unpacks to 1,001 bytes, and a recording is at most 1,000"
+    )
