@@ -277,7 +277,7 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     return config
 
 
-COUNTS = {"seed": 0, "n_envs": 1, "checkpoint_every": 1, "log_every": 1}
+CONFIG_COUNTS = {"seed": 0, "n_envs": 1, "checkpoint_every": 1, "log_every": 1}
 """The whole-number keys of a run's config.json that the commands read, and their least
 values."""
 
@@ -289,7 +289,7 @@ def _config_problem(config: dict[str, Any]) -> str | None:
     tree = config.get("tree_file")
     if not isinstance(tree, str) or tree in ("", ".", "..") or Path(tree).name != tree:
         return f"'tree_file' is {tree!r}, not the name of a file in the run directory"
-    for key, least in COUNTS.items():
+    for key, least in CONFIG_COUNTS.items():
         value = config.get(key)
         if type(value) is not int or value < least:
             return f"'{key}' is {value!r}, not a whole number of at least {least}"
