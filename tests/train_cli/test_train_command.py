@@ -128,21 +128,22 @@ TAMPERED_CONFIGS = [
 ]  # fmt: skip
 
 
-@pytest.mark.parametrize(("key", "value", "problem"), TAMPERED_CONFIGS)
 def test_a_changed_config_is_one_line_for_train_and_eval(
-    app: typer.Typer, tree: Path, tmp_path: Path, key: str, value: object, problem: str
+    app: typer.Typer, tree: Path, tmp_path: Path
 ) -> None:
     run = tmp_path / "run"
     write_run(app, tree, run)
     config = run / "config.json"
-    config.write_text(json.dumps({**json.loads(config.read_text()), key: value}))
-    for command in (["train", "--resume", "--steps", "200", "--run-dir", run], ["eval", run]):
-        code, out, err = run_cli(app, *command)
-        assert (code, out) == (2, "")
-        assert err.splitlines() == [
-            f"mdrlbt {command[0]}: {config}: {problem} (mdrlbt train wrote it otherwise; it "
-            "was changed)"
-        ]
+    written = json.loads(config.read_text())
+    for key, value, problem in TAMPERED_CONFIGS:
+        config.write_text(json.dumps({**written, key: value}))
+        for command in (["train", "--resume", "--steps", "200", "--run-dir", run], ["eval", run]):
+            code, out, err = run_cli(app, *command)
+            assert (code, out) == (2, ""), key
+            assert err.splitlines() == [
+                f"mdrlbt {command[0]}: {config}: {problem} (mdrlbt train wrote it otherwise; "
+                "it was changed)"
+            ]
 
 
 def test_resume_without_a_checkpoint_says_to_start_it_fresh(
